@@ -1,0 +1,242 @@
+//! Parametric and polar curves, their curvature, offsets and envelopes.
+
+use crate::{CubicSpline, Ends, GeometryError, Jet, Point, Vec2};
+
+/// A curve `t ↦ c(t)` with exact first and second derivatives.
+///
+/// Sign conventions: the tangent is `c′(t)`; the *left normal* is the tangent turned a quarter
+/// turn counter-clockwise (for a counter-clockwise closed curve it points inward); curvature
+/// is positive where the curve turns left (counter-clockwise).
+pub trait ParamCurve {
+    /// The parameter interval `[t0, t1]`.
+    fn domain(&self) -> (f64, f64);
+    /// The point at `t`.
+    fn eval(&self, t: f64) -> Point;
+    /// `dc/dt`.
+    fn deriv(&self, t: f64) -> Vec2;
+    /// `d²c/dt²`.
+    fn deriv2(&self, t: f64) -> Vec2;
+
+    /// Signed curvature `κ = (x′y″ − y′x″)/(x′² + y′²)^{3/2}`, 1/mm.
+    fn curvature(&self, t: f64) -> f64 {
+        let d = self.deriv(t);
+        let dd = self.deriv2(t);
+        d.cross(dd) / d.length_squared().powf(1.5)
+    }
+
+    /// The unit left normal at `t`.
+    fn left_normal(&self, t: f64) -> Vec2 {
+        self.deriv(t).perp().normalize()
+    }
+
+    /// The point at signed distance `d` along the left normal: the offset curve, and also the
+    /// envelope branch of the family of circles of radius `|d|` centred on the curve (DESIGN
+    /// §8). The offset is regular where `1 − d·κ > 0`; it has a cusp where `d·κ = 1`.
+    fn offset_point(&self, t: f64, d: f64) -> Point {
+        self.eval(t) + self.left_normal(t) * d
+    }
+
+    /// Signed curvature of the offset at distance `d` along the left normal:
+    /// `κ_d = κ / (1 − d κ)` (infinite at a cusp).
+    fn offset_curvature(&self, t: f64, d: f64) -> f64 {
+        let k = self.curvature(t);
+        k / (1.0 - d * k)
+    }
+}
+
+/// Curvature of the polar curve `r(ψ)` from `r, r′, r″`:
+/// `κ = (r² + 2r′² − r r″)/(r² + r′²)^{3/2}` (positive: convex, seen from the pole).
+#[inline]
+pub fn curvature_polar(r: f64, r1: f64, r2: f64) -> f64 {
+    (r * r + 2.0 * r1 * r1 - r * r2) / (r * r + r1 * r1).powf(1.5)
+}
+
+/// A closed curve star-shaped about the origin, given as a periodic radius function `ρ(ψ)` of
+/// the polar angle: a periodic C2 cubic spline through `(ψ_i, ρ_i)`.
+#[derive(Clone, Debug)]
+pub struct PolarCurve {
+    radius: CubicSpline,
+}
+
+impl PolarCurve {
+    /// The periodic interpolant through points given by polar angle (any branch, strictly
+    /// increasing, spanning less than a full turn) and radius.
+    ///
+    /// # Errors
+    ///
+    /// As [`CubicSpline::new`]; also radii that are not positive.
+    pub fn new(angles: &[f64], radii: &[f64]) -> Result<PolarCurve, GeometryError> {
+        if radii.iter().any(|&r| !(r > 0.0)) {
+            return Err(GeometryError::InvalidArgument(
+                "polar curve: radius must be positive",
+            ));
+        }
+        Ok(PolarCurve {
+            radius: CubicSpline::new(angles, radii, Ends::Periodic(std::f64::consts::TAU))?,
+        })
+    }
+
+    /// Radius and its first three derivatives with respect to the polar angle.
+    #[inline]
+    pub fn radius(&self, psi: f64) -> Jet {
+        self.radius.jet(psi)
+    }
+
+    /// Radius and `dρ/dψ` only (the contact solve's inner loop).
+    #[inline]
+    pub fn radius_d1(&self, psi: f64) -> (f64, f64) {
+        self.radius.value_d1(psi)
+    }
+
+    /// The point at polar angle `psi`.
+    #[inline]
+    pub fn point(&self, psi: f64) -> Point {
+        (Vec2::from_angle(psi) * self.radius.value(psi)).to_point()
+    }
+
+    /// Signed curvature at polar angle `psi` (positive convex).
+    pub fn curvature_at(&self, psi: f64) -> f64 {
+        let j = self.radius(psi);
+        curvature_polar(j.v, j.d1, j.d2)
+    }
+
+    /// The knot angles the curve was built on.
+    pub fn knot_angles(&self) -> &[f64] {
+        self.radius.knots()
+    }
+}
+
+impl ParamCurve for PolarCurve {
+    fn domain(&self) -> (f64, f64) {
+        self.radius.domain()
+    }
+    fn eval(&self, t: f64) -> Point {
+        self.point(t)
+    }
+    fn deriv(&self, t: f64) -> Vec2 {
+        let j = self.radius(t);
+        let e = Vec2::from_angle(t);
+        e * j.d1 + e.perp() * j.v
+    }
+    fn deriv2(&self, t: f64) -> Vec2 {
+        let j = self.radius(t);
+        let e = Vec2::from_angle(t);
+        e * (j.d2 - j.v) + e.perp() * (2.0 * j.d1)
+    }
+}
+
+/// A parametric curve through points `p_i` at parameters `t_i`: one cubic spline per
+/// coordinate.
+#[derive(Clone, Debug)]
+pub struct SplineCurve {
+    x: CubicSpline,
+    y: CubicSpline,
+}
+
+impl SplineCurve {
+    /// The interpolant with the given end conditions.
+    ///
+    /// # Errors
+    ///
+    /// As [`CubicSpline::new`].
+    pub fn new(ts: &[f64], points: &[Point], ends: Ends) -> Result<SplineCurve, GeometryError> {
+        let xs: Vec<f64> = points.iter().map(|p| p.x).collect();
+        let ys: Vec<f64> = points.iter().map(|p| p.y).collect();
+        Ok(SplineCurve {
+            x: CubicSpline::new(ts, &xs, ends)?,
+            y: CubicSpline::new(ts, &ys, ends)?,
+        })
+    }
+
+    /// Point and first derivative at `t` (the contact solve's inner loop).
+    #[inline]
+    pub fn point_d1(&self, t: f64) -> (Point, Vec2) {
+        let (x, dx) = self.x.value_d1(t);
+        let (y, dy) = self.y.value_d1(t);
+        (Point::new(x, y), Vec2::new(dx, dy))
+    }
+
+    /// Jets of both coordinates at `t`.
+    #[inline]
+    pub fn jets(&self, t: f64) -> (Jet, Jet) {
+        (self.x.jet(t), self.y.jet(t))
+    }
+}
+
+impl ParamCurve for SplineCurve {
+    fn domain(&self) -> (f64, f64) {
+        self.x.domain()
+    }
+    fn eval(&self, t: f64) -> Point {
+        Point::new(self.x.value(t), self.y.value(t))
+    }
+    fn deriv(&self, t: f64) -> Vec2 {
+        Vec2::new(self.x.value_d1(t).1, self.y.value_d1(t).1)
+    }
+    fn deriv2(&self, t: f64) -> Vec2 {
+        Vec2::new(self.x.jet(t).d2, self.y.jet(t).d2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    /// An ellipse as a polar curve about its centre: r(ψ) = ab/√((b cosψ)² + (a sinψ)²).
+    fn ellipse_radius(a: f64, b: f64, psi: f64) -> f64 {
+        a * b / ((b * psi.cos()).powi(2) + (a * psi.sin()).powi(2)).sqrt()
+    }
+
+    #[test]
+    fn polar_circle_has_curvature_one_over_r() {
+        let n = 72;
+        let ang: Vec<f64> = (0..n).map(|i| i as f64 * TAU / n as f64).collect();
+        let c = PolarCurve::new(&ang, &vec![12.5; n]).unwrap();
+        for k in 0..50 {
+            let psi = k as f64 * 0.13;
+            assert!((c.curvature_at(psi) - 1.0 / 12.5).abs() < 1e-14);
+            assert!((ParamCurve::curvature(&c, psi) - 1.0 / 12.5).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn ellipse_curvature_matches_closed_form() {
+        let (a, b) = (20.0, 14.0);
+        // Curvature needs r″, which a cubic spline carries to O(h²): 0.05° knots give 1e-6.
+        let n = 7200;
+        let ang: Vec<f64> = (0..n).map(|i| i as f64 * TAU / n as f64).collect();
+        let r: Vec<f64> = ang.iter().map(|&p| ellipse_radius(a, b, p)).collect();
+        let c = PolarCurve::new(&ang, &r).unwrap();
+        for k in 0..100 {
+            let psi = 0.05 + k as f64 * 0.061;
+            let p = c.point(psi);
+            // Exact curvature of x²/a² + y²/b² = 1 at (x, y): ab / (b²x²/a² + a²y²/b²)^{3/2}
+            let exact =
+                a * b / ((b * b * p.x * p.x / (a * a)) + (a * a * p.y * p.y / (b * b))).powf(1.5);
+            let got = c.curvature_at(psi);
+            assert!(
+                ((got - exact) / exact).abs() < 1e-6,
+                "psi {psi}: {got} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn offset_of_circle_is_concentric_circle() {
+        let n = 720;
+        let ts: Vec<f64> = (0..n).map(|i| i as f64 * TAU / n as f64).collect();
+        let pts: Vec<Point> = ts
+            .iter()
+            .map(|&t| Point::new(10.0 * t.cos(), 10.0 * t.sin()))
+            .collect();
+        let c = SplineCurve::new(&ts, &pts, Ends::Periodic(TAU)).unwrap();
+        for k in 0..40 {
+            let t = k as f64 * 0.157;
+            // Left normal of a CCW circle points to the centre: offset by +3 gives radius 7.
+            let q = c.offset_point(t, 3.0);
+            assert!((q.to_vec2().length() - 7.0).abs() < 1e-6);
+            assert!((c.offset_curvature(t, 3.0) * 7.0 - 1.0).abs() < 1e-5);
+        }
+    }
+}

@@ -1,0 +1,183 @@
+//! One-dimensional root finders that start from a hint, stop at a stated tolerance and report
+//! why they failed instead of returning a best guess.
+
+use crate::GeometryError;
+
+/// A converged root.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Root {
+    /// The root.
+    pub x: f64,
+    /// `f(x)` at the root.
+    pub residual: f64,
+    /// Iterations spent.
+    pub iterations: usize,
+}
+
+/// Newton's method from `hint` on `f`, which returns `(f(x), f'(x))`.
+///
+/// # Tolerance
+///
+/// Converged when the Newton step is at most `x_tol` (in the units of `x`) *and* `|f(x)|` is at
+/// most `f_tol` (in the units of `f`). Steps are limited to `max_step` so that a flat
+/// derivative cannot throw the iterate onto another branch.
+///
+/// # Errors
+///
+/// [`GeometryError::NoConvergence`] with the hint, last iterate and residual when `max_iter`
+/// iterations do not converge or an iterate stops being finite.
+pub fn newton<F>(
+    mut f: F,
+    hint: f64,
+    x_tol: f64,
+    f_tol: f64,
+    max_step: f64,
+    max_iter: usize,
+) -> Result<Root, GeometryError>
+where
+    F: FnMut(f64) -> (f64, f64),
+{
+    let mut x = hint;
+    let mut fx = f64::NAN;
+    for it in 1..=max_iter {
+        let (v, d) = f(x);
+        fx = v;
+        if !v.is_finite() || !d.is_finite() {
+            break;
+        }
+        let mut step = if d != 0.0 { v / d } else { max_step };
+        if step.abs() > max_step {
+            step = max_step.copysign(step);
+        }
+        x -= step;
+        if step.abs() <= x_tol && v.abs() <= f_tol {
+            return Ok(Root {
+                x,
+                residual: v,
+                iterations: it,
+            });
+        }
+    }
+    Err(GeometryError::NoConvergence {
+        hint,
+        last: x,
+        residual: fx,
+        iterations: max_iter,
+    })
+}
+
+/// A root of `f` on `[a, b]`, where `f(a)` and `f(b)` differ in sign: Newton steps where they
+/// stay inside the shrinking bracket, bisection otherwise. `f` returns `(f(x), f'(x))`.
+///
+/// # Tolerance
+///
+/// Converged when the bracket is narrower than `x_tol` or `|f(x)| <= f_tol`.
+///
+/// # Errors
+///
+/// [`GeometryError::NotBracketed`] when the ends have the same sign,
+/// [`GeometryError::NoConvergence`] after `max_iter` iterations.
+pub fn bracketed<F>(
+    mut f: F,
+    a: f64,
+    b: f64,
+    x_tol: f64,
+    f_tol: f64,
+    max_iter: usize,
+) -> Result<Root, GeometryError>
+where
+    F: FnMut(f64) -> (f64, f64),
+{
+    let (mut lo, mut hi) = (a.min(b), a.max(b));
+    let (mut flo, _) = f(lo);
+    let (fhi, _) = f(hi);
+    if flo == 0.0 {
+        return Ok(Root {
+            x: lo,
+            residual: 0.0,
+            iterations: 0,
+        });
+    }
+    if fhi == 0.0 {
+        return Ok(Root {
+            x: hi,
+            residual: 0.0,
+            iterations: 0,
+        });
+    }
+    if flo.signum() == fhi.signum() || !flo.is_finite() || !fhi.is_finite() {
+        return Err(GeometryError::NotBracketed {
+            a: lo,
+            b: hi,
+            fa: flo,
+            fb: fhi,
+        });
+    }
+    let mut x = 0.5 * (lo + hi);
+    let mut fx = f64::NAN;
+    // Width two iterations ago: Newton steps that do not halve the bracket over two
+    // iterations (one-sided convergence) give way to a bisection.
+    let mut widths = [hi - lo, hi - lo];
+    for it in 1..=max_iter {
+        let (v, d) = f(x);
+        fx = v;
+        if v.abs() <= f_tol || hi - lo <= x_tol {
+            return Ok(Root {
+                x,
+                residual: v,
+                iterations: it,
+            });
+        }
+        if v.signum() == flo.signum() {
+            lo = x;
+            flo = v;
+        } else {
+            hi = x;
+        }
+        let width = hi - lo;
+        let stalled = width > 0.5 * widths[0];
+        widths = [widths[1], width];
+        let newton = x - v / d;
+        x = if !stalled && d != 0.0 && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    Err(GeometryError::NoConvergence {
+        hint: 0.5 * (a + b),
+        last: x,
+        residual: fx,
+        iterations: max_iter,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn newton_finds_sqrt2() {
+        let r = newton(|x| (x * x - 2.0, 2.0 * x), 1.0, 1e-14, 1e-14, 1.0, 50).unwrap();
+        assert!((r.x - 2f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn newton_reports_failure() {
+        // x² + 1 has no real root.
+        let e = newton(|x| (x * x + 1.0, 2.0 * x), 0.5, 1e-12, 1e-12, 1.0, 20).unwrap_err();
+        assert!(matches!(
+            e,
+            GeometryError::NoConvergence { iterations: 20, .. }
+        ));
+    }
+
+    #[test]
+    fn bracketed_survives_bad_derivative() {
+        // cube root: derivative vanishes at the root.
+        let r = bracketed(|x| (x * x * x, 3.0 * x * x), -1.0, 2.0, 1e-15, 0.0, 200).unwrap();
+        assert!(r.x.abs() < 1e-15, "{r:?}");
+        let e = bracketed(|x| (x * x + 1.0, 2.0 * x), -1.0, 1.0, 1e-12, 1e-12, 50).unwrap_err();
+        assert!(matches!(e, GeometryError::NotBracketed { .. }));
+    }
+}

@@ -1,0 +1,1 @@
+//! Input lift curves over a whole revolution.
