@@ -1,1 +1,836 @@
-//! dxf
+//! A small DXF writer for part drawings sent to a wire-EDM shop (DESIGN §9).
+//!
+//! Two flavours:
+//! - **R12** (`AC1009`, the default): HEADER, TABLES (LTYPE, LAYER, STYLE), an empty BLOCKS
+//!   section, ENTITIES with LINE, ARC, CIRCLE and TEXT; no handles and no group-100 subclass
+//!   markers, as R12 has neither.
+//! - **R2000** (`AC1015`) on request: handles on every object, owner handles (330), subclass
+//!   markers (100), the block records and blocks of model and paper space, the layouts they
+//!   point to in OBJECTS, and `$INSUNITS = 4` (mm), `$MEASUREMENT = 1` (metric). Paths may be
+//!   written as LWPOLYLINEs with bulges ([`DxfOptions::polylines`]).
+//!
+//! Why not the `dxf` crate (0.6): it writes group-100 subclass markers into R12 files and
+//! leaves table handles that a strict reader has to repair, so its output does not pass the
+//! acceptance gate `tools/check_dxf.py` untouched (strict ezdxf reader, audit must find nothing
+//! to fix). The subset needed here is small enough to write directly, and the tests read every
+//! file back with an independent group-code reader and run the gate.
+//!
+//! Numbers are written with Rust's shortest round-trip formatting (never in exponent form), so
+//! every coordinate is the exact `f64` the geometry produced; magnitudes below 1e-12 mm are
+//! written as 0. Arc angles are in degrees, counter-clockwise from start to end: a clockwise
+//! arc is written with its ends swapped. The arc's angles are computed from its exact end
+//! points, so a reader recomputing the ends from centre, radius and angles lands within
+//! rounding (about 1e-14 mm) of the neighbour's shared point.
+
+use crate::ExportError;
+use hvvt_geometry::arcfit::{ArcPath, Segment};
+use hvvt_geometry::Point;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The DXF version to write.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DxfVersion {
+    /// AutoCAD R12 (`AC1009`): LINE, ARC, CIRCLE and TEXT; the default, read best by shops.
+    #[default]
+    R12,
+    /// AutoCAD 2000 (`AC1015`) with millimetre units declared.
+    R2000,
+}
+
+/// How to write a [`Drawing`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DxfOptions {
+    /// The version.
+    pub version: DxfVersion,
+    /// Write each [`Entity::Path`] as one LWPOLYLINE with bulges (R2000 only; ignored for R12,
+    /// which always writes LINEs and ARCs).
+    pub polylines: bool,
+}
+
+/// A layer of a drawing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    /// Name (ASCII letters, digits, `_`, `-`; upper case by convention).
+    pub name: String,
+    /// AutoCAD colour index 1–255 (1 red, 2 yellow, 3 green, 4 cyan, 5 blue, 6 magenta,
+    /// 7 white/black, 8 grey).
+    pub color: u8,
+}
+
+/// One drawing element.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Entity {
+    /// A single line or arc.
+    Segment {
+        /// Layer name.
+        layer: String,
+        /// The line or arc.
+        segment: Segment,
+    },
+    /// A chain of lines and arcs (written as LINE/ARC entities, or one LWPOLYLINE).
+    Path {
+        /// Layer name.
+        layer: String,
+        /// The chain.
+        path: ArcPath,
+    },
+    /// A full circle.
+    Circle {
+        /// Layer name.
+        layer: String,
+        /// Centre.
+        center: Point,
+        /// Radius, mm.
+        radius: f64,
+    },
+    /// A single line of text, left-aligned at its baseline.
+    Text {
+        /// Layer name.
+        layer: String,
+        /// Insertion point (left end of the baseline).
+        at: Point,
+        /// Text height, mm.
+        height: f64,
+        /// The text (non-ASCII characters are written as `?`).
+        text: String,
+    },
+}
+
+impl Entity {
+    /// A line entity.
+    pub fn line(layer: &str, start: Point, end: Point) -> Entity {
+        Entity::Segment {
+            layer: layer.to_string(),
+            segment: Segment::Line { start, end },
+        }
+    }
+
+    /// The layer the entity is on.
+    pub fn layer(&self) -> &str {
+        match self {
+            Entity::Segment { layer, .. }
+            | Entity::Path { layer, .. }
+            | Entity::Circle { layer, .. }
+            | Entity::Text { layer, .. } => layer,
+        }
+    }
+}
+
+/// A drawing: layers and the entities on them, in millimetres, y up.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Drawing {
+    /// The layers (layer `0` is always written as well).
+    pub layers: Vec<Layer>,
+    /// The entities.
+    pub entities: Vec<Entity>,
+}
+
+/// Axis-aligned bounds `(min, max)` of a drawing.
+pub type Bounds = (Point, Point);
+
+impl Drawing {
+    /// An empty drawing.
+    pub fn new() -> Drawing {
+        Drawing::default()
+    }
+
+    /// Adds a layer (replacing the colour of one with the same name).
+    pub fn add_layer(&mut self, name: &str, color: u8) {
+        if let Some(l) = self.layers.iter_mut().find(|l| l.name == name) {
+            l.color = color;
+        } else {
+            self.layers.push(Layer {
+                name: name.to_string(),
+                color,
+            });
+        }
+    }
+
+    /// Adds an entity.
+    pub fn push(&mut self, e: Entity) {
+        self.entities.push(e);
+    }
+
+    /// The entities on `layer`.
+    pub fn on_layer<'a>(&'a self, layer: &'a str) -> impl Iterator<Item = &'a Entity> + 'a {
+        self.entities.iter().filter(move |e| e.layer() == layer)
+    }
+
+    /// Bounds of all geometry (text counted by its insertion point and an estimated width);
+    /// `None` for an empty drawing.
+    pub fn bounds(&self) -> Option<Bounds> {
+        let mut pts: Vec<Point> = Vec::new();
+        for e in &self.entities {
+            match e {
+                Entity::Segment { segment, .. } => seg_extent(segment, &mut pts),
+                Entity::Path { path, .. } => {
+                    for s in &path.segments {
+                        seg_extent(s, &mut pts);
+                    }
+                }
+                Entity::Circle { center, radius, .. } => {
+                    pts.push(Point::new(center.x - radius, center.y - radius));
+                    pts.push(Point::new(center.x + radius, center.y + radius));
+                }
+                Entity::Text {
+                    at, height, text, ..
+                } => {
+                    pts.push(*at);
+                    let w = 0.8 * height * text.chars().count() as f64;
+                    pts.push(Point::new(at.x + w, at.y + height));
+                }
+            }
+        }
+        let mut it = pts.into_iter().filter(|p| p.is_finite());
+        let first = it.next()?;
+        Some(it.fold((first, first), |(lo, hi), p| {
+            (
+                Point::new(lo.x.min(p.x), lo.y.min(p.y)),
+                Point::new(hi.x.max(p.x), hi.y.max(p.y)),
+            )
+        }))
+    }
+
+    /// Checks that every entity's layer is declared, layer names are plain, colours are 1–255
+    /// and all numbers are finite (radii and text heights positive).
+    ///
+    /// # Errors
+    ///
+    /// [`ExportError::InvalidDrawing`] naming the first problem.
+    pub fn validate(&self) -> Result<(), ExportError> {
+        let bad = |m: String| Err(ExportError::InvalidDrawing(m));
+        for l in &self.layers {
+            if l.name.is_empty()
+                || !l
+                    .name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            {
+                return bad(format!("layer name {:?} is not plain ASCII", l.name));
+            }
+            if l.color == 0 {
+                return bad(format!("layer {}: colour 0 is not a layer colour", l.name));
+            }
+        }
+        for e in &self.entities {
+            let layer = e.layer();
+            if layer != "0" && !self.layers.iter().any(|l| l.name == layer) {
+                return bad(format!("entity on undeclared layer {layer:?}"));
+            }
+            let ok = match e {
+                Entity::Segment { segment, .. } => seg_ok(segment),
+                Entity::Path { path, .. } => {
+                    !path.segments.is_empty() && path.segments.iter().all(seg_ok)
+                }
+                Entity::Circle { center, radius, .. } => {
+                    center.is_finite() && *radius > 0.0 && radius.is_finite()
+                }
+                Entity::Text { at, height, .. } => {
+                    at.is_finite() && *height > 0.0 && height.is_finite()
+                }
+            };
+            if !ok {
+                return bad(format!(
+                    "an entity on layer {layer} has non-finite or degenerate geometry"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The drawing as DXF text of the given version (paths as LINE/ARC entities).
+    ///
+    /// Call [`Drawing::validate`] first (or use [`Drawing::write_dxf`]): non-finite numbers are
+    /// not rejected here.
+    pub fn to_dxf(&self, version: DxfVersion) -> String {
+        self.to_dxf_with(DxfOptions {
+            version,
+            polylines: false,
+        })
+    }
+
+    /// The drawing as DXF text with the given options.
+    pub fn to_dxf_with(&self, opts: DxfOptions) -> String {
+        let mut w = Writer {
+            out: String::new(),
+            r2000: opts.version == DxfVersion::R2000,
+            next: FIRST_ENTITY_HANDLE,
+        };
+        // Entities first (into a separate buffer) so that $HANDSEED is known for the header.
+        let mut ents = Writer {
+            out: String::new(),
+            r2000: w.r2000,
+            next: FIRST_ENTITY_HANDLE,
+        };
+        for e in &self.entities {
+            ents.entity(e, opts.polylines && w.r2000);
+        }
+        w.next = ents.next;
+        let bounds = self
+            .bounds()
+            .unwrap_or((Point::ORIGIN, Point::new(1.0, 1.0)));
+        w.header(bounds);
+        w.tables(&self.layers);
+        w.blocks();
+        w.pair(0, "SECTION");
+        w.pair(2, "ENTITIES");
+        w.out.push_str(&ents.out);
+        w.pair(0, "ENDSEC");
+        if w.r2000 {
+            w.objects();
+        }
+        w.pair(0, "EOF");
+        w.out
+    }
+
+    /// Validates the drawing and writes it to `path`.
+    ///
+    /// # Errors
+    ///
+    /// [`ExportError::InvalidDrawing`] from [`Drawing::validate`] (nothing is written);
+    /// [`ExportError::Io`] when the file cannot be written.
+    pub fn write_dxf(&self, path: &Path, opts: DxfOptions) -> Result<(), ExportError> {
+        self.validate()?;
+        let text = self.to_dxf_with(opts);
+        std::fs::write(path, text).map_err(|e| ExportError::Io(path.display().to_string(), e))
+    }
+}
+
+fn seg_ok(s: &Segment) -> bool {
+    match *s {
+        Segment::Line { start, end } => start.is_finite() && end.is_finite() && start != end,
+        Segment::Arc {
+            center,
+            radius,
+            start,
+            end,
+            ..
+        } => {
+            center.is_finite()
+                && radius > 0.0
+                && radius.is_finite()
+                && start.is_finite()
+                && end.is_finite()
+        }
+    }
+}
+
+fn seg_extent(s: &Segment, pts: &mut Vec<Point>) {
+    match *s {
+        Segment::Line { start, end } => {
+            pts.push(start);
+            pts.push(end);
+        }
+        Segment::Arc { .. } => {
+            for k in 0..=16 {
+                pts.push(s.point_at(k as f64 / 16.0));
+            }
+        }
+    }
+}
+
+/// Formats a number exactly (shortest round trip, no exponent); tiny magnitudes as 0.
+pub fn fmt_num(x: f64) -> String {
+    if x.abs() < 1e-12 || !x.is_finite() {
+        "0.0".to_string()
+    } else {
+        let s = format!("{x}");
+        if s.contains('.') {
+            s
+        } else {
+            s + ".0"
+        }
+    }
+}
+
+/// Angle of `p` about `c` in degrees, in `[0, 360)`.
+fn angle_deg(c: Point, p: Point) -> f64 {
+    let a = (p - c).angle().to_degrees();
+    if a < 0.0 {
+        let b = a + 360.0;
+        if b >= 360.0 {
+            0.0
+        } else {
+            b
+        }
+    } else {
+        a
+    }
+}
+
+const H_BLOCK_RECORD_TABLE: u32 = 0x1;
+const H_LAYER_TABLE: u32 = 0x2;
+const H_STYLE_TABLE: u32 = 0x3;
+const H_LTYPE_TABLE: u32 = 0x5;
+const H_VIEW_TABLE: u32 = 0x6;
+const H_UCS_TABLE: u32 = 0x7;
+const H_VPORT_TABLE: u32 = 0x8;
+const H_APPID_TABLE: u32 = 0x9;
+const H_DIMSTYLE_TABLE: u32 = 0xA;
+const H_ROOT_DICT: u32 = 0xC;
+const H_GROUP_DICT: u32 = 0xD;
+const H_LAYOUT_DICT: u32 = 0x1A;
+const H_MODEL_BR: u32 = 0x1F;
+const H_PAPER_BR: u32 = 0x1B;
+const H_MODEL_BLOCK: u32 = 0x20;
+const H_MODEL_ENDBLK: u32 = 0x21;
+const H_PAPER_BLOCK: u32 = 0x1C;
+const H_PAPER_ENDBLK: u32 = 0x1D;
+const H_MODEL_LAYOUT: u32 = 0x22;
+const H_PAPER_LAYOUT: u32 = 0x1E;
+const H_VPORT_ACTIVE: u32 = 0x29;
+const H_LTYPE_BYBLOCK: u32 = 0x14;
+const H_LTYPE_BYLAYER: u32 = 0x15;
+const H_LTYPE_CONT: u32 = 0x16;
+const H_STYLE_STANDARD: u32 = 0x11;
+const H_APPID_ACAD: u32 = 0x12;
+const H_DIMSTYLE_STANDARD: u32 = 0x27;
+/// Layer table records get handles from here up.
+const H_LAYER_BASE: u32 = 0x100;
+/// Entities get handles from here up.
+const FIRST_ENTITY_HANDLE: u32 = 0x1000;
+
+struct Writer {
+    out: String,
+    r2000: bool,
+    next: u32,
+}
+
+impl Writer {
+    fn pair(&mut self, code: u16, value: &str) {
+        // Writing to a String cannot fail.
+        let _ = write!(self.out, "{code:>3}\n{value}\n");
+    }
+    fn num(&mut self, code: u16, x: f64) {
+        let s = fmt_num(x);
+        self.pair(code, &s);
+    }
+    fn int(&mut self, code: u16, i: i64) {
+        self.pair(code, &i.to_string());
+    }
+    fn handle(&mut self, code: u16, h: u32) {
+        self.pair(code, &format!("{h:X}"));
+    }
+    fn point(&mut self, code: u16, p: Point) {
+        self.num(code, p.x);
+        self.num(code + 10, p.y);
+        self.num(code + 20, 0.0);
+    }
+    fn sub(&mut self, marker: &str) {
+        if self.r2000 {
+            self.pair(100, marker);
+        }
+    }
+
+    fn header(&mut self, (lo, hi): Bounds) {
+        self.pair(0, "SECTION");
+        self.pair(2, "HEADER");
+        self.pair(9, "$ACADVER");
+        self.pair(1, if self.r2000 { "AC1015" } else { "AC1009" });
+        self.pair(9, "$INSBASE");
+        self.point(10, Point::ORIGIN);
+        self.pair(9, "$EXTMIN");
+        self.point(10, lo);
+        self.pair(9, "$EXTMAX");
+        self.point(10, hi);
+        if self.r2000 {
+            self.pair(9, "$HANDSEED");
+            let seed = self.next;
+            self.handle(5, seed);
+            self.pair(9, "$INSUNITS");
+            self.int(70, 4);
+            self.pair(9, "$MEASUREMENT");
+            self.int(70, 1);
+        }
+        self.pair(0, "ENDSEC");
+    }
+
+    fn table_start(&mut self, name: &str, handle: u32, count: usize) {
+        self.pair(0, "TABLE");
+        self.pair(2, name);
+        if self.r2000 {
+            self.handle(5, handle);
+            self.handle(330, 0);
+            self.pair(100, "AcDbSymbolTable");
+        }
+        self.int(70, count as i64);
+    }
+
+    fn record_start(&mut self, kind: &str, handle: u32, owner: u32, marker: &str) {
+        self.pair(0, kind);
+        if self.r2000 {
+            self.handle(if kind == "DIMSTYLE" { 105 } else { 5 }, handle);
+            self.handle(330, owner);
+            self.pair(100, "AcDbSymbolTableRecord");
+            self.pair(100, marker);
+        }
+    }
+
+    fn tables(&mut self, layers: &[Layer]) {
+        let r2000 = self.r2000;
+        self.pair(0, "SECTION");
+        self.pair(2, "TABLES");
+        if r2000 {
+            self.table_start("VPORT", H_VPORT_TABLE, 1);
+            self.record_start(
+                "VPORT",
+                H_VPORT_ACTIVE,
+                H_VPORT_TABLE,
+                "AcDbViewportTableRecord",
+            );
+            self.pair(2, "*Active");
+            self.int(70, 0);
+            self.num(10, 0.0);
+            self.num(20, 0.0);
+            self.num(11, 1.0);
+            self.num(21, 1.0);
+            self.num(12, 0.0);
+            self.num(22, 0.0);
+            self.num(40, 100.0);
+            self.num(41, 1.5);
+            self.pair(0, "ENDTAB");
+        }
+        // Line types.
+        let cont = if r2000 { "Continuous" } else { "CONTINUOUS" };
+        self.table_start("LTYPE", H_LTYPE_TABLE, if r2000 { 3 } else { 1 });
+        if r2000 {
+            for (h, name) in [(H_LTYPE_BYBLOCK, "ByBlock"), (H_LTYPE_BYLAYER, "ByLayer")] {
+                self.record_start("LTYPE", h, H_LTYPE_TABLE, "AcDbLinetypeTableRecord");
+                self.pair(2, name);
+                self.int(70, 0);
+                self.pair(3, "");
+                self.int(72, 65);
+                self.int(73, 0);
+                self.num(40, 0.0);
+            }
+        }
+        self.record_start(
+            "LTYPE",
+            H_LTYPE_CONT,
+            H_LTYPE_TABLE,
+            "AcDbLinetypeTableRecord",
+        );
+        self.pair(2, cont);
+        self.int(70, 0);
+        self.pair(3, "Solid line");
+        self.int(72, 65);
+        self.int(73, 0);
+        self.num(40, 0.0);
+        self.pair(0, "ENDTAB");
+        // Layers: 0 first, then the drawing's.
+        let mut all: Vec<(String, u8)> = vec![("0".to_string(), 7)];
+        for l in layers {
+            if l.name != "0" {
+                all.push((l.name.clone(), l.color));
+            }
+        }
+        self.table_start("LAYER", H_LAYER_TABLE, all.len());
+        for (i, (name, color)) in all.iter().enumerate() {
+            self.record_start(
+                "LAYER",
+                H_LAYER_BASE + i as u32,
+                H_LAYER_TABLE,
+                "AcDbLayerTableRecord",
+            );
+            self.pair(2, name);
+            self.int(70, 0);
+            self.int(62, i64::from(*color));
+            self.pair(6, cont);
+            if r2000 {
+                self.int(370, -3);
+            }
+        }
+        self.pair(0, "ENDTAB");
+        // Text styles.
+        self.table_start("STYLE", H_STYLE_TABLE, 1);
+        self.record_start(
+            "STYLE",
+            H_STYLE_STANDARD,
+            H_STYLE_TABLE,
+            "AcDbTextStyleTableRecord",
+        );
+        self.pair(2, if r2000 { "Standard" } else { "STANDARD" });
+        self.int(70, 0);
+        self.num(40, 0.0);
+        self.num(41, 1.0);
+        self.num(50, 0.0);
+        self.int(71, 0);
+        self.num(42, 2.5);
+        self.pair(3, "txt");
+        self.pair(4, "");
+        self.pair(0, "ENDTAB");
+        if r2000 {
+            self.table_start("VIEW", H_VIEW_TABLE, 0);
+            self.pair(0, "ENDTAB");
+            self.table_start("UCS", H_UCS_TABLE, 0);
+            self.pair(0, "ENDTAB");
+            self.table_start("APPID", H_APPID_TABLE, 1);
+            self.record_start(
+                "APPID",
+                H_APPID_ACAD,
+                H_APPID_TABLE,
+                "AcDbRegAppTableRecord",
+            );
+            self.pair(2, "ACAD");
+            self.int(70, 0);
+            self.pair(0, "ENDTAB");
+            self.table_start("DIMSTYLE", H_DIMSTYLE_TABLE, 1);
+            self.pair(100, "AcDbDimStyleTable");
+            self.record_start(
+                "DIMSTYLE",
+                H_DIMSTYLE_STANDARD,
+                H_DIMSTYLE_TABLE,
+                "AcDbDimStyleTableRecord",
+            );
+            self.pair(2, "Standard");
+            self.int(70, 0);
+            self.pair(0, "ENDTAB");
+            self.table_start("BLOCK_RECORD", H_BLOCK_RECORD_TABLE, 2);
+            for (h, name, layout) in [
+                (H_MODEL_BR, "*Model_Space", H_MODEL_LAYOUT),
+                (H_PAPER_BR, "*Paper_Space", H_PAPER_LAYOUT),
+            ] {
+                self.record_start(
+                    "BLOCK_RECORD",
+                    h,
+                    H_BLOCK_RECORD_TABLE,
+                    "AcDbBlockTableRecord",
+                );
+                self.pair(2, name);
+                self.handle(340, layout);
+            }
+            self.pair(0, "ENDTAB");
+        }
+        self.pair(0, "ENDSEC");
+    }
+
+    fn blocks(&mut self) {
+        self.pair(0, "SECTION");
+        self.pair(2, "BLOCKS");
+        if self.r2000 {
+            for (br, b, e, name) in [
+                (H_MODEL_BR, H_MODEL_BLOCK, H_MODEL_ENDBLK, "*Model_Space"),
+                (H_PAPER_BR, H_PAPER_BLOCK, H_PAPER_ENDBLK, "*Paper_Space"),
+            ] {
+                self.pair(0, "BLOCK");
+                self.handle(5, b);
+                self.handle(330, br);
+                self.pair(100, "AcDbEntity");
+                self.pair(8, "0");
+                self.pair(100, "AcDbBlockBegin");
+                self.pair(2, name);
+                self.int(70, 0);
+                self.point(10, Point::ORIGIN);
+                self.pair(3, name);
+                self.pair(1, "");
+                self.pair(0, "ENDBLK");
+                self.handle(5, e);
+                self.handle(330, br);
+                self.pair(100, "AcDbEntity");
+                self.pair(8, "0");
+                self.pair(100, "AcDbBlockEnd");
+            }
+        }
+        self.pair(0, "ENDSEC");
+    }
+
+    fn objects(&mut self) {
+        self.pair(0, "SECTION");
+        self.pair(2, "OBJECTS");
+        self.pair(0, "DICTIONARY");
+        self.handle(5, H_ROOT_DICT);
+        self.handle(330, 0);
+        self.pair(100, "AcDbDictionary");
+        self.int(281, 1);
+        self.pair(3, "ACAD_GROUP");
+        self.handle(350, H_GROUP_DICT);
+        self.pair(3, "ACAD_LAYOUT");
+        self.handle(350, H_LAYOUT_DICT);
+        self.pair(0, "DICTIONARY");
+        self.handle(5, H_GROUP_DICT);
+        self.handle(330, H_ROOT_DICT);
+        self.pair(100, "AcDbDictionary");
+        self.int(281, 1);
+        self.pair(0, "DICTIONARY");
+        self.handle(5, H_LAYOUT_DICT);
+        self.handle(330, H_ROOT_DICT);
+        self.pair(100, "AcDbDictionary");
+        self.int(281, 1);
+        self.pair(3, "Model");
+        self.handle(350, H_MODEL_LAYOUT);
+        self.pair(3, "Layout1");
+        self.handle(350, H_PAPER_LAYOUT);
+        for (h, name, flag, order, br) in [
+            (H_MODEL_LAYOUT, "Model", 1, 0, H_MODEL_BR),
+            (H_PAPER_LAYOUT, "Layout1", 1, 1, H_PAPER_BR),
+        ] {
+            self.pair(0, "LAYOUT");
+            self.handle(5, h);
+            self.handle(330, H_LAYOUT_DICT);
+            self.pair(100, "AcDbPlotSettings");
+            self.pair(1, "");
+            self.pair(4, "A3");
+            self.pair(6, "");
+            for (c, v) in [
+                (40, 7.5),
+                (41, 20.0),
+                (42, 7.5),
+                (43, 20.0),
+                (44, 420.0),
+                (45, 297.0),
+            ] {
+                self.num(c, v);
+            }
+            for c in [46, 47, 48, 49, 140, 141] {
+                self.num(c, 0.0);
+            }
+            self.num(142, 1.0);
+            self.num(143, 1.0);
+            self.int(70, if name == "Model" { 1024 } else { 0 });
+            self.int(72, 1);
+            self.int(73, 0);
+            self.int(74, 5);
+            self.pair(7, "");
+            self.int(75, 16);
+            self.int(76, 0);
+            self.int(77, 2);
+            self.int(78, 300);
+            self.num(147, 1.0);
+            self.num(148, 0.0);
+            self.num(149, 0.0);
+            self.pair(100, "AcDbLayout");
+            self.pair(1, name);
+            self.int(70, flag);
+            self.int(71, order);
+            self.num(10, 0.0);
+            self.num(20, 0.0);
+            self.num(11, 420.0);
+            self.num(21, 297.0);
+            self.point(12, Point::ORIGIN);
+            self.point(14, Point::ORIGIN);
+            self.point(15, Point::ORIGIN);
+            self.num(146, 0.0);
+            self.point(13, Point::ORIGIN);
+            self.num(16, 1.0);
+            self.num(26, 0.0);
+            self.num(36, 0.0);
+            self.num(17, 0.0);
+            self.num(27, 1.0);
+            self.num(37, 0.0);
+            self.int(76, 1);
+            self.handle(330, br);
+        }
+        self.pair(0, "ENDSEC");
+    }
+
+    fn entity_start(&mut self, kind: &str, layer: &str) {
+        self.pair(0, kind);
+        if self.r2000 {
+            let h = self.next;
+            self.next += 1;
+            self.handle(5, h);
+            self.handle(330, H_MODEL_BR);
+            self.pair(100, "AcDbEntity");
+        }
+        self.pair(8, layer);
+    }
+
+    fn segment(&mut self, layer: &str, s: &Segment) {
+        match *s {
+            Segment::Line { start, end } => {
+                self.entity_start("LINE", layer);
+                self.sub("AcDbLine");
+                self.point(10, start);
+                self.point(11, end);
+            }
+            Segment::Arc {
+                center,
+                radius,
+                start,
+                end,
+                ccw,
+            } => {
+                let (a, b) = if ccw { (start, end) } else { (end, start) };
+                self.entity_start("ARC", layer);
+                self.sub("AcDbCircle");
+                self.point(10, center);
+                self.num(40, radius);
+                self.sub("AcDbArc");
+                self.num(50, angle_deg(center, a));
+                self.num(51, angle_deg(center, b));
+            }
+        }
+    }
+
+    fn entity(&mut self, e: &Entity, polylines: bool) {
+        match e {
+            Entity::Segment { layer, segment } => self.segment(layer, segment),
+            Entity::Path { layer, path } => {
+                if polylines {
+                    self.lwpolyline(layer, path);
+                } else {
+                    for s in &path.segments {
+                        self.segment(layer, s);
+                    }
+                }
+            }
+            Entity::Circle {
+                layer,
+                center,
+                radius,
+            } => {
+                self.entity_start("CIRCLE", layer);
+                self.sub("AcDbCircle");
+                self.point(10, *center);
+                self.num(40, *radius);
+            }
+            Entity::Text {
+                layer,
+                at,
+                height,
+                text,
+            } => {
+                self.entity_start("TEXT", layer);
+                self.sub("AcDbText");
+                self.point(10, *at);
+                self.num(40, *height);
+                let clean: String = text
+                    .chars()
+                    .map(|c| {
+                        if c.is_ascii() && !c.is_ascii_control() {
+                            c
+                        } else {
+                            '?'
+                        }
+                    })
+                    .collect();
+                self.pair(1, &clean);
+                self.sub("AcDbText");
+            }
+        }
+    }
+
+    fn lwpolyline(&mut self, layer: &str, path: &ArcPath) {
+        let n = path.segments.len();
+        let verts = if path.closed { n } else { n + 1 };
+        self.entity_start("LWPOLYLINE", layer);
+        self.sub("AcDbPolyline");
+        self.int(90, verts as i64);
+        self.int(70, if path.closed { 1 } else { 0 });
+        for (i, s) in path.segments.iter().enumerate() {
+            let p = s.start();
+            self.num(10, p.x);
+            self.num(20, p.y);
+            let b = s.bulge();
+            if b != 0.0 {
+                self.num(42, b);
+            }
+            if !path.closed && i + 1 == n {
+                let e = s.end();
+                self.num(10, e.x);
+                self.num(20, e.y);
+            }
+        }
+    }
+}

@@ -3,6 +3,8 @@
 //! Architecture invariant: only this crate knows file formats; it computes no kinematics.
 
 pub mod dxf;
+mod error;
+pub use error::ExportError;
 pub mod part;
 pub mod plot;
 pub mod report;

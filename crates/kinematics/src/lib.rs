@@ -1,1 +1,219 @@
-//! hvvt-kinematics
+//! Kinematic simulation of an HVVT valve train (DESIGN §4): the forward contact solve — lever
+//! pose and rocker angle from cam angle and phase — with continuation, and runs over a whole
+//! revolution with valve lift, velocity, acceleration and jerk, duration, acceleration extremes
+//! and zero-lift integrity.
+//!
+//! Conventions: cam angle θ and eccentric angle θ_e in each disk's own sense from its own zero;
+//! phase φ with θ_e = θ + φ; derivatives per cam radian (mm/rad, mm/rad², mm/rad³); durations
+//! in crank degrees (2 × cam degrees).
+//!
+//! Architecture invariant: no file formats and no I/O; everything comes in as synthesised
+//! geometry from `hvvt-synthesis`.
+
+mod error;
+mod run;
+
+pub use error::KinematicsError;
+pub use run::{Run, RunOptions, Summary};
+
+use hvvt_geometry::{roots, Circle, GeometryError, Point, PolarCurve, Rigid, Rot, Vec2};
+use hvvt_synthesis::{Layout, RockerContact, WorkingCurve};
+
+/// How the eccentric roller is driven.
+#[derive(Clone, Debug)]
+pub enum Eccentric {
+    /// A rotating disk (HVVT) with this pitch curve, turning synchronously with the cam; its
+    /// angle is θ + φ.
+    Rotating(PolarCurve),
+    /// A static eccentric (UniValve): a pitch circle of radius `pitch_radius` whose centre sits
+    /// `offset` from the shaft centre at control angle 0, turned to the control angle (which
+    /// takes the place of the phase) in the eccentric's sense.
+    Static {
+        /// Centre offset at control angle 0, mm (eccentric frame).
+        offset: Vec2,
+        /// Pitch-circle radius (eccentric circle plus roller), mm.
+        pitch_radius: f64,
+    },
+}
+
+/// Continuation state: the previous solution, used as the start of the next solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hint {
+    /// Head-frame polar angle of P1 about the cam centre.
+    pub cam: f64,
+    /// Head-frame polar angle of P2 about the eccentric centre.
+    pub eccentric: f64,
+    /// Lift-area parameter of the last rocker contact.
+    pub u: f64,
+}
+
+/// One solved position of the mechanism.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    /// Cam roller axle (= guide point), head frame.
+    pub p1: Point,
+    /// Eccentric roller axle, head frame.
+    pub p2: Point,
+    /// Lever pose (lever frame → head frame).
+    pub pose: Rigid,
+    /// The rocker contact and valve lift.
+    pub contact: RockerContact,
+}
+
+/// A synthesised mechanism ready to simulate.
+#[derive(Clone, Debug)]
+pub struct Mechanism {
+    /// The layout.
+    pub layout: Layout,
+    /// The working curve.
+    pub working: WorkingCurve,
+    /// The cam pitch curve (cam frame, about the cam centre).
+    pub cam: PolarCurve,
+    /// The eccentric drive.
+    pub eccentric: Eccentric,
+}
+
+/// Newton settings of the roller solves: residual 1e-12 mm in distance.
+const DIST_TOL: f64 = 1e-12;
+const ANGLE_TOL: f64 = 1e-13;
+const MAX_STEP: f64 = 0.1;
+const MAX_ITER: usize = 40;
+
+impl Mechanism {
+    /// The mechanism of a synthesised HVVT design (both disks rotating).
+    pub fn from_design(design: &hvvt_synthesis::Design) -> Mechanism {
+        Mechanism {
+            layout: design.layout.clone(),
+            working: design.working.clone(),
+            cam: design.cam.pitch.clone(),
+            eccentric: Eccentric::Rotating(design.eccentric.pitch.clone()),
+        }
+    }
+
+    /// The hint for the reference configuration: the rollers where the layout puts them.
+    pub fn reference_hint(&self) -> Hint {
+        let l = &self.layout;
+        Hint {
+            cam: (l.p1 - l.cam.center).angle(),
+            eccentric: (l.p2 - l.eccentric.center).angle(),
+            u: 0.0,
+        }
+    }
+
+    /// The forward contact solve at cam angle `theta` and phase `phase` (radians; for a static
+    /// eccentric `phase` is its control angle), starting from `hint` and updating it.
+    ///
+    /// # Tolerance
+    ///
+    /// Each roller centre lies on its pitch curve within 1e-12 mm; the rocker roller centre on
+    /// the working pitch curve within 1e-12 mm.
+    ///
+    /// # Errors
+    ///
+    /// [`KinematicsError::Solve`] naming the stage (cam roller, eccentric roller, rocker
+    /// contact), the cam angle, the phase and the solver's diagnostics.
+    #[inline]
+    pub fn solve(&self, theta: f64, phase: f64, hint: &mut Hint) -> Result<State, KinematicsError> {
+        let l = &self.layout;
+        let err = |stage: &'static str, source: GeometryError| KinematicsError::Solve {
+            stage,
+            cam_angle_deg: theta.to_degrees(),
+            phase_deg: phase.to_degrees(),
+            source,
+        };
+        // P1: on the cam pitch curve turned by s_c·θ, and on the guide circle.
+        let c = l.cam.center;
+        let turn_c = l.cam.sense.sign() * theta;
+        let og = l.guide.center;
+        let rg2 = l.guide.radius * l.guide.radius;
+        let f1 = |psi: f64| {
+            let (r, dr) = self.cam.radius_d1(psi);
+            let e = Vec2::from_angle(psi + turn_c);
+            let p = c + e * r - og;
+            (p.length_squared() - rg2, 2.0 * p.dot(e * dr + e.perp() * r))
+        };
+        let r1 = roots::newton(
+            f1,
+            hint.cam - turn_c,
+            ANGLE_TOL,
+            2.0 * l.guide.radius * DIST_TOL,
+            MAX_STEP,
+            MAX_ITER,
+        )
+        .map_err(|e| err("cam roller on the guide", e))?;
+        let psi1 = r1.x;
+        let p1 = self.cam.point(psi1).to_vec2().rotate(turn_c);
+        let p1 = c + p1;
+        hint.cam = psi1 + turn_c;
+        // P2: at the axle distance from P1, on the eccentric pitch curve.
+        let e_c = l.eccentric.center;
+        let d12 = l.axle_distance();
+        let p2 = match &self.eccentric {
+            Eccentric::Rotating(pitch) => {
+                let turn_e = l.eccentric.sense.sign() * (theta + phase);
+                let f2 = |psi: f64| {
+                    let (r, dr) = pitch.radius_d1(psi);
+                    let e = Vec2::from_angle(psi + turn_e);
+                    let p = e_c + e * r - p1;
+                    (
+                        p.length_squared() - d12 * d12,
+                        2.0 * p.dot(e * dr + e.perp() * r),
+                    )
+                };
+                let r2 = roots::newton(
+                    f2,
+                    hint.eccentric - turn_e,
+                    ANGLE_TOL,
+                    2.0 * d12 * DIST_TOL,
+                    MAX_STEP,
+                    MAX_ITER,
+                )
+                .map_err(|e| err("eccentric roller", e))?;
+                hint.eccentric = r2.x + turn_e;
+                e_c + Vec2::from_angle(r2.x + turn_e) * pitch.radius_d1(r2.x).0
+            }
+            Eccentric::Static {
+                offset,
+                pitch_radius,
+            } => {
+                let center = e_c + offset.rotate(l.eccentric.sense.sign() * phase);
+                let m = Circle::new(p1, d12)
+                    .intersect(&Circle::new(center, *pitch_radius))
+                    .map_err(|e| err("eccentric roller", e))?;
+                let side = (e_c - l.p1).cross(l.p2 - l.p1);
+                let e = e_c - p1;
+                let p2 = if e.cross(m.left - p1).signum() == side.signum() {
+                    m.left
+                } else {
+                    m.right
+                };
+                hint.eccentric = (p2 - e_c).angle();
+                p2
+            }
+        };
+        let pose = l.lever_pose(p1, p2);
+        let contact = self
+            .working
+            .rocker_contact(l, &pose, hint.u)
+            .map_err(|e| err("rocker contact", e))?;
+        if let Some(u) = contact.u {
+            hint.u = u;
+        }
+        Ok(State {
+            p1,
+            p2,
+            pose,
+            contact,
+        })
+    }
+
+    /// The lever pose for given roller axles (a convenience for drawings).
+    pub fn pose(&self, p1: Point, p2: Point) -> Rigid {
+        self.layout.lever_pose(p1, p2)
+    }
+
+    /// The rocker rotation of a state.
+    pub fn rocker_rotation(state: &State) -> Rot {
+        state.contact.rot
+    }
+}

@@ -1,1 +1,479 @@
 //! Motion laws (normalised rise).
+//!
+//! A law is a normalised rise `s(u)` from `s(0) = 0` to `s(1) = 1` over `u ∈ [0, 1]`, given with
+//! its exact analytic derivatives `s′`, `s″`, `s‴` (per unit of `u`). A segment of an input lift
+//! curve with lift step `Δ` over the angle `β` is `h = h₀ + Δ · s((θ − θ₀)/β)`, so its velocity,
+//! acceleration and jerk are `Δ s′/β`, `Δ s″/β²` and `Δ s‴/β³`.
+//!
+//! The dimensionless coefficients of [`LawCoefficients`] are the closed forms of
+//! `../shared/DESIGN.md` §7 (there printed to 4–5 digits):
+//!
+//! | law | Cv | Ca (±) | Cj = max abs(s‴) |
+//! |---|---|---|---|
+//! | cycloidal | 2 | 2π | 4π² (jumps at the ends) |
+//! | 3-4-5 | 15/8 | 10/√3 | 60 (jumps at the ends) |
+//! | 4-5-6-7 | 35/16 | 84√5/25 | 52.5 (zero at the ends) |
+//! | modified sine | 4π/(π+4) | 4π²/(π+4) | 16π³/(π+4) |
+//! | modified trapezoid | 2 | 8π/(π+2) | 32π²/(π+2) |
+//! | harmonic | π/2 | π²/2 (jumps at the ends) | π³/2 |
+//!
+//! Every law here is point-symmetric about `(1/2, 1/2)`: `s(1 − u) = 1 − s(u)`. So a fall
+//! `h₀ + Δ s(u)` with `Δ < 0` is the time-reversed rise, and `ca_min = −ca_max`. All laws but the
+//! harmonic one start and end with zero acceleration, so they join a dwell with continuous
+//! acceleration (C2); cycloidal, 3-4-5 and the modified laws have a jerk jump there, 4-5-6-7 does
+//! not (C3).
+
+use crate::SynthesisError;
+use hvvt_geometry::Jet;
+use std::f64::consts::PI;
+use std::fmt;
+use std::str::FromStr;
+
+/// A normalised motion law (rise from 0 to 1 over a unit interval).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Law {
+    /// Cycloidal: `s = u − sin(2πu)/(2π)`.
+    Cycloidal,
+    /// 3-4-5 polynomial: `s = 10u³ − 15u⁴ + 6u⁵`.
+    Poly345,
+    /// 4-5-6-7 polynomial: `s = 35u⁴ − 84u⁵ + 70u⁶ − 20u⁷`.
+    Poly4567,
+    /// Modified sine: acceleration a quarter sine wave of period 1/2 over `[0, 1/8]`, a half
+    /// cosine wave of period 3/2 over `[1/8, 7/8]` (zero at 1/2), a quarter sine wave back to
+    /// zero over `[7/8, 1]`. Amplitude `4π²/(π+4)`.
+    ModifiedSine,
+    /// Modified trapezoid: acceleration a trapezoid whose ramps are quarter sine waves of
+    /// period 1/2 (`[0, 1/8]` up, `[1/8, 3/8]` constant, `[3/8, 5/8]` a half cosine down through
+    /// zero, `[5/8, 7/8]` constant, `[7/8, 1]` back to zero). Amplitude `8π/(π+2)`.
+    ModifiedTrapezoid,
+    /// Simple harmonic: `s = (1 − cos πu)/2` (acceleration jumps at both ends).
+    Harmonic,
+}
+
+/// The dimensionless extremes of a law's derivatives, closed-form (see the module docs).
+///
+/// For a segment with lift step `V` (mm) over the angle `β` (rad): maximum velocity `V·cv/β`,
+/// accelerations from `V·ca_min/β²` to `V·ca_max/β²`, maximum absolute jerk `V·cj_max/β³`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LawCoefficients {
+    /// Maximum of `s′`.
+    pub cv: f64,
+    /// Maximum of `s″` (positive).
+    pub ca_max: f64,
+    /// Minimum of `s″` (negative).
+    pub ca_min: f64,
+    /// Maximum of `|s‴|` over `[0, 1]` (one-sided values at the ends included).
+    pub cj_max: f64,
+}
+
+/// Angular wavenumber of the quarter-wave ramps of the modified laws (period 1/2).
+const K_RAMP: f64 = 4.0 * PI;
+/// Angular wavenumber of the middle piece of the modified sine (period 3/2).
+const K_SINE_MID: f64 = 4.0 * PI / 3.0;
+
+/// Acceleration amplitude of the modified sine, `4π²/(π + 4)`.
+fn modified_sine_amplitude() -> f64 {
+    4.0 * PI * PI / (PI + 4.0)
+}
+
+/// Acceleration amplitude of the modified trapezoid, `8π/(π + 2)`.
+fn modified_trapezoid_amplitude() -> f64 {
+    8.0 * PI / (PI + 2.0)
+}
+
+impl Law {
+    /// Every law, in the order of the enum.
+    pub const ALL: [Law; 6] = [
+        Law::Cycloidal,
+        Law::Poly345,
+        Law::Poly4567,
+        Law::ModifiedSine,
+        Law::ModifiedTrapezoid,
+        Law::Harmonic,
+    ];
+
+    /// The normalised rise and its first three derivatives at `u`.
+    ///
+    /// Outside `[0, 1]` the law is clamped: `s = 0` below, `s = 1` above, all derivatives 0.
+    /// At `u = 0` and `u = 1` the one-sided values from inside the rise are returned (e.g. the
+    /// harmonic law's `s″(0) = π²/2`). A NaN `u` gives NaN.
+    pub fn eval(self, u: f64) -> Jet {
+        if u < 0.0 {
+            return Jet::new(0.0, 0.0, 0.0, 0.0);
+        }
+        if u > 1.0 {
+            return Jet::new(1.0, 0.0, 0.0, 0.0);
+        }
+        match self {
+            Law::Cycloidal => {
+                let w = 2.0 * PI;
+                let (sn, cs) = (w * u).sin_cos();
+                Jet::new(u - sn / w, 1.0 - cs, w * sn, w * w * cs)
+            }
+            Law::Poly345 => {
+                let m = 1.0 - u;
+                Jet::new(
+                    u * u * u * (10.0 + u * (-15.0 + 6.0 * u)),
+                    30.0 * u * u * m * m,
+                    60.0 * u * m * (1.0 - 2.0 * u),
+                    60.0 * (1.0 + u * (-6.0 + 6.0 * u)),
+                )
+            }
+            Law::Poly4567 => {
+                let m = 1.0 - u;
+                let w = u * m;
+                Jet::new(
+                    u * u * u * u * (35.0 + u * (-84.0 + u * (70.0 - 20.0 * u))),
+                    140.0 * w * w * w,
+                    420.0 * w * w * (1.0 - 2.0 * u),
+                    840.0 * w * (1.0 + u * (-5.0 + 5.0 * u)),
+                )
+            }
+            Law::Harmonic => {
+                let (sn, cs) = (PI * u).sin_cos();
+                Jet::new(
+                    0.5 * (1.0 - cs),
+                    0.5 * PI * sn,
+                    0.5 * PI * PI * cs,
+                    -0.5 * PI * PI * PI * sn,
+                )
+            }
+            Law::ModifiedSine => mirrored(u, modified_sine_first_half),
+            Law::ModifiedTrapezoid => mirrored(u, modified_trapezoid_first_half),
+        }
+    }
+
+    /// The law's name as a spec writes it: `cycloidal`, `3-4-5`, `4-5-6-7`, `modified-sine`,
+    /// `modified-trapezoid`, `harmonic`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Law::Cycloidal => "cycloidal",
+            Law::Poly345 => "3-4-5",
+            Law::Poly4567 => "4-5-6-7",
+            Law::ModifiedSine => "modified-sine",
+            Law::ModifiedTrapezoid => "modified-trapezoid",
+            Law::Harmonic => "harmonic",
+        }
+    }
+
+    /// The law's closed-form velocity, acceleration and jerk coefficients.
+    pub fn coefficients(self) -> LawCoefficients {
+        let sym = |cv: f64, ca: f64, cj: f64| LawCoefficients {
+            cv,
+            ca_max: ca,
+            ca_min: -ca,
+            cj_max: cj,
+        };
+        match self {
+            Law::Cycloidal => sym(2.0, 2.0 * PI, 4.0 * PI * PI),
+            Law::Poly345 => sym(15.0 / 8.0, 10.0 / 3.0f64.sqrt(), 60.0),
+            Law::Poly4567 => sym(35.0 / 16.0, 84.0 * 5.0f64.sqrt() / 25.0, 52.5),
+            Law::ModifiedSine => {
+                let a = modified_sine_amplitude();
+                sym(a / PI, a, K_RAMP * a)
+            }
+            Law::ModifiedTrapezoid => {
+                let a = modified_trapezoid_amplitude();
+                sym(2.0, a, K_RAMP * a)
+            }
+            Law::Harmonic => sym(PI / 2.0, PI * PI / 2.0, PI * PI * PI / 2.0),
+        }
+    }
+
+    /// Whether the law starts and ends with zero acceleration, i.e. joins a dwell (or a law that
+    /// also has this property) with continuous acceleration. False only for [`Law::Harmonic`].
+    pub fn zero_end_acceleration(self) -> bool {
+        !matches!(self, Law::Harmonic)
+    }
+
+    /// Parses a law name for a given curve and segment, so that an unknown name is reported
+    /// where it occurs.
+    ///
+    /// Accepts the names of [`Law::name`], ignoring ASCII case and surrounding white space.
+    ///
+    /// # Errors
+    ///
+    /// [`SynthesisError::InputCurve`] for an unknown name; the reason lists the valid names.
+    pub fn parse(curve: &str, segment: Option<usize>, name: &str) -> Result<Law, SynthesisError> {
+        let key = name.trim();
+        Law::ALL
+            .iter()
+            .copied()
+            .find(|l| l.name().eq_ignore_ascii_case(key))
+            .ok_or_else(|| SynthesisError::InputCurve {
+                curve: curve.to_string(),
+                segment,
+                reason: format!(
+                    "unknown motion law \"{name}\"; valid laws are {}",
+                    Law::ALL.map(Law::name).join(", ")
+                ),
+            })
+    }
+}
+
+impl fmt::Display for Law {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Law {
+    type Err = SynthesisError;
+
+    /// Parses [`Law::name`]s (ASCII case ignored). The error is an
+    /// [`SynthesisError::InputCurve`] of curve `input` with no segment; use [`Law::parse`] to
+    /// name the curve and segment.
+    fn from_str(s: &str) -> Result<Law, SynthesisError> {
+        Law::parse("input", None, s)
+    }
+}
+
+/// Evaluates a point-symmetric law from its first half: `s(u) = 1 − s(1 − u)` for `u > 1/2`
+/// (so `s′` and `s‴` are even about 1/2 and `s″` is odd).
+fn mirrored(u: f64, half: fn(f64) -> Jet) -> Jet {
+    if u <= 0.5 {
+        half(u)
+    } else {
+        let j = half(1.0 - u);
+        Jet::new(1.0 - j.v, j.d1, -j.d2, j.d3)
+    }
+}
+
+/// The quarter-sine ramp `s″ = a sin(4πu)` on `[0, 1/8]`, integrated from rest at 0.
+fn ramp(a: f64, u: f64) -> Jet {
+    let k = K_RAMP;
+    let (sn, cs) = (k * u).sin_cos();
+    Jet::new(
+        a * (u / k - sn / (k * k)),
+        a * (1.0 - cs) / k,
+        a * sn,
+        a * k * cs,
+    )
+}
+
+/// Modified sine on `[0, 1/2]`.
+fn modified_sine_first_half(u: f64) -> Jet {
+    let a = modified_sine_amplitude();
+    if u <= 0.125 {
+        return ramp(a, u);
+    }
+    // End of the ramp: s′ = a/k, s = a (1/(8k) − 1/k²).
+    let k = K_RAMP;
+    let v1 = a / k;
+    let s1 = a * (0.125 / k - 1.0 / (k * k));
+    let m = K_SINE_MID;
+    let w = u - 0.125;
+    let (sn, cs) = (m * w).sin_cos();
+    Jet::new(
+        s1 + v1 * w + a * (1.0 - cs) / (m * m),
+        v1 + a * sn / m,
+        a * cs,
+        -a * m * sn,
+    )
+}
+
+/// Modified trapezoid on `[0, 1/2]`.
+fn modified_trapezoid_first_half(u: f64) -> Jet {
+    let a = modified_trapezoid_amplitude();
+    if u <= 0.125 {
+        return ramp(a, u);
+    }
+    let k = K_RAMP;
+    let v1 = a / k;
+    let s1 = a * (0.125 / k - 1.0 / (k * k));
+    if u <= 0.375 {
+        let w = u - 0.125;
+        return Jet::new(s1 + v1 * w + 0.5 * a * w * w, v1 + a * w, a, 0.0);
+    }
+    // End of the constant piece (length 1/4).
+    let v2 = v1 + 0.25 * a;
+    let s2 = s1 + 0.25 * v1 + a / 32.0;
+    let w = u - 0.375;
+    let (sn, cs) = (k * w).sin_cos();
+    Jet::new(
+        s2 + v2 * w + a * (1.0 - cs) / (k * k),
+        v2 + a * sn / k,
+        a * cs,
+        -a * k * sn,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Where each law's extremes lie: (u of max s′, u of max s″, u of min s″, u of max |s‴|).
+    fn known_locations(law: Law) -> (f64, f64, f64, f64) {
+        match law {
+            Law::Cycloidal => (0.5, 0.25, 0.75, 0.0),
+            Law::Poly345 => {
+                let d = 3.0f64.sqrt() / 6.0;
+                (0.5, 0.5 - d, 0.5 + d, 0.0)
+            }
+            Law::Poly4567 => {
+                let d = 0.5 / 5.0f64.sqrt();
+                (0.5, 0.5 - d, 0.5 + d, 0.5)
+            }
+            Law::ModifiedSine => (0.5, 0.125, 0.875, 0.0),
+            Law::ModifiedTrapezoid => (0.5, 0.25, 0.75, 0.0),
+            Law::Harmonic => (0.5, 0.0, 1.0, 0.5),
+        }
+    }
+
+    /// DESIGN.md §7 as printed: (Cv, Ca, Cj), each with half a unit of its last printed digit.
+    fn design_table(law: Law) -> Option<[(f64, f64); 3]> {
+        match law {
+            Law::Cycloidal => Some([(2.0, 0.0), (2.0 * PI, 0.0), (4.0 * PI * PI, 0.0)]),
+            Law::Poly345 => Some([(1.875, 5e-4), (5.7735, 5e-5), (60.0, 0.0)]),
+            Law::Poly4567 => Some([(2.1875, 5e-5), (7.5132, 5e-5), (52.5, 5e-2)]),
+            Law::ModifiedSine => Some([(1.7596, 5e-5), (5.5280, 5e-5), (69.466, 5e-4)]),
+            Law::ModifiedTrapezoid => Some([(2.0, 0.0), (4.8881, 5e-5), (61.426, 5e-4)]),
+            Law::Harmonic => None,
+        }
+    }
+
+    #[test]
+    fn closed_forms_match_the_design_table() {
+        for law in Law::ALL {
+            let Some(table) = design_table(law) else {
+                continue;
+            };
+            let c = law.coefficients();
+            for ((val, tol), got) in table.iter().zip([c.cv, c.ca_max, c.cj_max]) {
+                assert!(
+                    (got - val).abs() <= tol + 1e-12,
+                    "{law}: closed form {got} vs table {val}"
+                );
+            }
+            assert_eq!(c.ca_min, -c.ca_max, "{law}");
+        }
+    }
+
+    #[test]
+    fn extremes_at_their_known_locations_equal_the_closed_forms() {
+        for law in Law::ALL {
+            let c = law.coefficients();
+            let (uv, ua, ub, uj) = known_locations(law);
+            assert!((law.eval(uv).d1 - c.cv).abs() < 1e-9, "{law} cv");
+            assert!((law.eval(ua).d2 - c.ca_max).abs() < 1e-9, "{law} ca_max");
+            assert!((law.eval(ub).d2 - c.ca_min).abs() < 1e-9, "{law} ca_min");
+            assert!((law.eval(uj).d3.abs() - c.cj_max).abs() < 1e-9, "{law} cj");
+        }
+    }
+
+    #[test]
+    fn a_dense_scan_never_exceeds_the_closed_forms() {
+        let n = 200_000;
+        for law in Law::ALL {
+            let c = law.coefficients();
+            let (mut v, mut a_hi, mut a_lo, mut j) = (f64::MIN, f64::MIN, f64::MAX, 0.0f64);
+            for i in 0..=n {
+                let e = law.eval(i as f64 / n as f64);
+                v = v.max(e.d1);
+                a_hi = a_hi.max(e.d2);
+                a_lo = a_lo.min(e.d2);
+                j = j.max(e.d3.abs());
+                assert!(e.d1 >= -1e-15, "{law}: s′ < 0 at {i}");
+            }
+            let eps = 1e-12;
+            assert!(v <= c.cv + eps && v >= c.cv - 1e-6, "{law} cv {v}");
+            assert!(a_hi <= c.ca_max + eps && a_hi >= c.ca_max - 1e-6, "{law}");
+            assert!(a_lo >= c.ca_min - eps && a_lo <= c.ca_min + 1e-6, "{law}");
+            assert!(
+                j <= c.cj_max + 1e-11 && j >= c.cj_max - 1e-3,
+                "{law} cj {j}"
+            );
+        }
+    }
+
+    #[test]
+    fn ends_and_clamping() {
+        for law in Law::ALL {
+            let (s0, s1) = (law.eval(0.0), law.eval(1.0));
+            assert!(s0.v.abs() < 1e-15 && (s1.v - 1.0).abs() < 1e-15, "{law}");
+            assert!(s0.d1.abs() < 1e-14 && s1.d1.abs() < 1e-14, "{law}");
+            if law.zero_end_acceleration() {
+                assert!(s0.d2.abs() < 1e-12 && s1.d2.abs() < 1e-12, "{law}");
+            } else {
+                assert!(s0.d2.abs() > 1.0 && s1.d2.abs() > 1.0, "{law}");
+            }
+            assert!((law.eval(0.5).v - 0.5).abs() < 1e-15, "{law} symmetric");
+            assert_eq!(law.eval(-0.1), Jet::new(0.0, 0.0, 0.0, 0.0));
+            assert_eq!(law.eval(1.1), Jet::new(1.0, 0.0, 0.0, 0.0));
+        }
+        // Jerk at the ends: zero only for 4-5-6-7.
+        assert!(Law::Poly4567.eval(0.0).d3.abs() < 1e-12);
+        assert!((Law::Poly345.eval(1.0).d3 - 60.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn piecewise_laws_are_c2_at_their_joints() {
+        for law in [Law::ModifiedSine, Law::ModifiedTrapezoid] {
+            for b in [0.125, 0.375, 0.5, 0.625, 0.875] {
+                let (l, r) = (law.eval(b - 1e-13), law.eval(b + 1e-13));
+                assert!((l.v - r.v).abs() < 1e-12, "{law} s at {b}");
+                assert!((l.d1 - r.d1).abs() < 1e-11, "{law} s′ at {b}");
+                assert!((l.d2 - r.d2).abs() < 1e-10, "{law} s″ at {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn derivatives_match_central_differences_of_s() {
+        let joints = [0.0, 0.125, 0.375, 0.5, 0.625, 0.875, 1.0];
+        for law in Law::ALL {
+            let s = |u: f64| law.eval(u).v;
+            for i in 0..199 {
+                let u = (i as f64 + 0.5) / 199.0;
+                if joints.iter().any(|b| (u - b).abs() < 2e-3) {
+                    continue;
+                }
+                let e = law.eval(u);
+                let h = 1e-5;
+                let d1 = (s(u + h) - s(u - h)) / (2.0 * h);
+                assert!(
+                    (d1 - e.d1).abs() < 1e-8,
+                    "{law} s′ at {u}: {d1} vs {}",
+                    e.d1
+                );
+                let h = 1e-4;
+                let d2 = (s(u + h) - 2.0 * s(u) + s(u - h)) / (h * h);
+                assert!(
+                    (d2 - e.d2).abs() < 1e-5,
+                    "{law} s″ at {u}: {d2} vs {}",
+                    e.d2
+                );
+                let h = 2e-4;
+                let d3 = (s(u + 2.0 * h) - 2.0 * s(u + h) + 2.0 * s(u - h) - s(u - 2.0 * h))
+                    / (2.0 * h * h * h);
+                assert!(
+                    (d3 - e.d3).abs() < 5e-3,
+                    "{law} s‴ at {u}: {d3} vs {}",
+                    e.d3
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn names_round_trip_and_unknown_names_list_the_valid_ones() {
+        for law in Law::ALL {
+            assert_eq!(law.name().parse::<Law>(), Ok(law));
+            assert_eq!(law.to_string(), law.name());
+        }
+        assert_eq!(" Modified-Sine ".parse::<Law>(), Ok(Law::ModifiedSine));
+        match Law::parse("cam", Some(2), "cycloid") {
+            Err(SynthesisError::InputCurve {
+                curve,
+                segment,
+                reason,
+            }) => {
+                assert_eq!((curve.as_str(), segment), ("cam", Some(2)));
+                for law in Law::ALL {
+                    assert!(reason.contains(law.name()), "{reason}");
+                }
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}

@@ -5,8 +5,18 @@
 //! Architecture invariant: no file formats and no I/O here; all quantities in mm and radians in
 //! the head frame of `../shared/DESIGN.md` §2.
 
+mod design;
+pub mod disk;
 mod error;
 pub mod law;
+mod layout;
 pub mod lift;
+mod transfer;
+mod working;
 
+pub use design::{Design, DesignInput};
+pub use disk::{lift_at, synthesize_cam, synthesize_eccentric, DiskProfile, PitchSample, Which};
 pub use error::SynthesisError;
+pub use layout::{Derivation, Disk, Layout, LayoutInput, Rocker, Sense, LAYOUT_TOLERANCE};
+pub use transfer::Transfer;
+pub use working::{RockerContact, WorkingCurve};

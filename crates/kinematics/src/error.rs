@@ -1,0 +1,48 @@
+//! The one error type of the kinematics crate.
+
+use hvvt_geometry::GeometryError;
+use std::fmt;
+
+/// What went wrong in a simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum KinematicsError {
+    /// A contact solve failed.
+    Solve {
+        /// Which solve: "cam roller on the guide", "eccentric roller", "rocker contact".
+        stage: &'static str,
+        /// Cam angle, degrees.
+        cam_angle_deg: f64,
+        /// Phase (or control angle), degrees.
+        phase_deg: f64,
+        /// The solver's diagnostics.
+        source: GeometryError,
+    },
+    /// A run option is out of range.
+    Option {
+        /// The option, as the CLI names it.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
+}
+
+impl fmt::Display for KinematicsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            KinematicsError::Solve { stage, cam_angle_deg, phase_deg, source } => write!(
+                f,
+                "{stage} solve failed at cam angle {cam_angle_deg:.3}°, phase {phase_deg:.3}°: {source}"
+            ),
+            KinematicsError::Option { field, reason } => write!(f, "{field}: {reason}"),
+        }
+    }
+}
+
+impl std::error::Error for KinematicsError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            KinematicsError::Solve { source, .. } => Some(source),
+            KinematicsError::Option { .. } => None,
+        }
+    }
+}

@@ -1,0 +1,608 @@
+//! The resolved kinematic layout (DESIGN §2) and the closed-form positions of the mechanism
+//! along the synthesis motions.
+//!
+//! Every point is in the head frame in the reference configuration: both rollers on their
+//! disks' base circles, valve closed. The lever frame is the head frame there, so a lever pose
+//! is the rigid motion that carries reference coordinates to the current ones.
+
+use crate::{SynthesisError, Transfer};
+use hvvt_geometry::{Circle, Point, Rigid, Rot, Vec2};
+
+/// Sense of rotation of a disk, seen in the head frame (y up).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sense {
+    /// Counter-clockwise.
+    Ccw,
+    /// Clockwise.
+    Cw,
+}
+
+impl Sense {
+    /// +1 for counter-clockwise, −1 for clockwise.
+    #[inline]
+    pub fn sign(self) -> f64 {
+        match self {
+            Sense::Ccw => 1.0,
+            Sense::Cw => -1.0,
+        }
+    }
+
+    /// "ccw" or "cw".
+    pub fn name(self) -> &'static str {
+        match self {
+            Sense::Ccw => "ccw",
+            Sense::Cw => "cw",
+        }
+    }
+}
+
+/// A rotating disk (cam or eccentric) and its roller on the lever.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disk {
+    /// Shaft centre.
+    pub center: Point,
+    /// Sense of rotation.
+    pub sense: Sense,
+    /// Base (zero-lift) circle radius of the contour, mm.
+    pub base_radius: f64,
+    /// Maximum lift of the roller centre above the base pitch circle, mm.
+    pub max_lift: f64,
+    /// Roller radius, mm.
+    pub roller_radius: f64,
+}
+
+impl Disk {
+    /// Radius of the base pitch circle: base radius plus roller radius.
+    #[inline]
+    pub fn base_pitch_radius(&self) -> f64 {
+        self.base_radius + self.roller_radius
+    }
+}
+
+/// The roller finger follower.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rocker {
+    /// Pivot on the lash adjuster.
+    pub pivot: Point,
+    /// Roller centre with the valve closed, P3(0).
+    pub roller_center: Point,
+    /// Roller radius, mm.
+    pub roller_radius: f64,
+    /// Centre of the circular pad on the valve tip with the valve closed, Q(0).
+    pub pad_center: Point,
+    /// Pad radius, mm (for drawings; the lift is exact for any pad radius on a flat tip).
+    pub pad_radius: f64,
+}
+
+/// The resolved layout of one HVVT valve train.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Camshaft ("opening cam") disk; its roller axle is P1.
+    pub cam: Disk,
+    /// Eccentric shaft ("closing cam") disk; its roller axle is P2.
+    pub eccentric: Disk,
+    /// Cam roller axle P1 in the reference configuration (also the guide point G).
+    pub p1: Point,
+    /// Eccentric roller axle P2 in the reference configuration.
+    pub p2: Point,
+    /// The circular guide of G (= P1): centre O_g, radius R_g.
+    pub guide: Circle,
+    /// The rocker.
+    pub rocker: Rocker,
+    /// Unit valve opening direction u.
+    pub valve_direction: Vec2,
+    /// Maximum valve lift V_max, mm.
+    pub valve_max_lift: f64,
+    /// Transfer law of the working curve.
+    pub transfer: Transfer,
+}
+
+/// Everything a layout can be given; `None` fields are derived (DESIGN §3).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayoutInput {
+    /// Cam disk; `max_lift` is required.
+    pub cam: Disk,
+    /// Eccentric disk; `max_lift` is `eccentric_max_lift` below.
+    pub eccentric: Disk,
+    /// Eccentric maximum lift H2: derived from the zero-lift corners when `None`, checked when
+    /// given.
+    pub eccentric_max_lift: Option<f64>,
+    /// P1.
+    pub p1: Point,
+    /// P2.
+    pub p2: Point,
+    /// Guide point G; only G = P1 is supported (the reference layout).
+    pub guide_point: Option<Point>,
+    /// Guide centre; defaults to the closed rocker-roller centre (zero-lift principle).
+    pub guide_center: Option<Point>,
+    /// Guide radius; derived as |G − O_g| when omitted, checked when given.
+    pub guide_radius: Option<f64>,
+    /// The rocker.
+    pub rocker: Rocker,
+    /// Valve opening direction (normalised here).
+    pub valve_direction: Vec2,
+    /// V_max.
+    pub valve_max_lift: f64,
+    /// Transfer law.
+    pub transfer: Transfer,
+}
+
+/// How a derived or checked layout value came about.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Derivation {
+    /// Spec field, e.g. `eccentric.max_lift`.
+    pub field: &'static str,
+    /// The value used, mm.
+    pub value: f64,
+    /// The given value when the spec had one (then `value` is the derived one and the two
+    /// agree within `tolerance`).
+    pub given: Option<f64>,
+    /// Agreement required between given and derived, mm.
+    pub tolerance: f64,
+}
+
+/// Given-vs-derived agreement for points and radii, mm.
+pub const LAYOUT_TOLERANCE: f64 = 1e-6;
+
+fn positive(field: &str, v: f64) -> Result<(), SynthesisError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SynthesisError::layout(
+            field,
+            format!("must be a positive length in mm, got {v}"),
+        ))
+    }
+}
+
+fn finite_point(field: &str, p: Point) -> Result<(), SynthesisError> {
+    if p.is_finite() {
+        Ok(())
+    } else {
+        Err(SynthesisError::layout(
+            field,
+            "must be finite coordinates in mm",
+        ))
+    }
+}
+
+impl Layout {
+    /// Resolves and checks a layout: radii positive, rollers on their base circles, G on the
+    /// guide, the zero-lift corners closable; derives what is omitted.
+    ///
+    /// # Errors
+    ///
+    /// [`SynthesisError::Layout`] naming the spec field and the reason.
+    pub fn resolve(input: &LayoutInput) -> Result<(Layout, Vec<Derivation>), SynthesisError> {
+        let i = input;
+        for (f, v) in [
+            ("cam.base_radius", i.cam.base_radius),
+            ("cam.max_lift", i.cam.max_lift),
+            ("cam.roller_radius", i.cam.roller_radius),
+            ("eccentric.base_radius", i.eccentric.base_radius),
+            ("eccentric.roller_radius", i.eccentric.roller_radius),
+            ("rocker.roller_radius", i.rocker.roller_radius),
+            ("rocker.pad_radius", i.rocker.pad_radius),
+            ("valve.max_lift", i.valve_max_lift),
+        ] {
+            positive(f, v)?;
+        }
+        if let Some(h2) = i.eccentric_max_lift {
+            positive("eccentric.max_lift", h2)?;
+        }
+        for (f, p) in [
+            ("cam.center", i.cam.center),
+            ("eccentric.center", i.eccentric.center),
+            ("lever.cam_roller", i.p1),
+            ("lever.eccentric_roller", i.p2),
+            ("rocker.pivot", i.rocker.pivot),
+            ("rocker.roller_center", i.rocker.roller_center),
+            ("rocker.pad_center", i.rocker.pad_center),
+        ] {
+            finite_point(f, p)?;
+        }
+        let ulen = i.valve_direction.length();
+        if !(ulen.is_finite() && ulen > 0.0) {
+            return Err(SynthesisError::layout(
+                "valve.direction",
+                "must be a non-zero vector",
+            ));
+        }
+        if let Transfer::Ramp { u_r } = i.transfer {
+            if !(u_r > 0.0 && u_r < 1.0) {
+                return Err(SynthesisError::layout(
+                    "working_curve.ramp",
+                    format!("ramp share of the cam lift must lie in (0, 1), got {u_r}"),
+                ));
+            }
+        }
+        if let Some(g) = i.guide_point {
+            if g.distance(i.p1) > LAYOUT_TOLERANCE {
+                return Err(SynthesisError::layout(
+                    "lever.guide_point",
+                    "only a guide point on the cam-roller axle (G = P1, the UniValve layout) is supported",
+                ));
+            }
+        }
+        let d1 = i.p1.distance(i.cam.center);
+        if (d1 - i.cam.base_pitch_radius()).abs() > LAYOUT_TOLERANCE {
+            return Err(SynthesisError::layout(
+                "lever.cam_roller",
+                format!(
+                    "the cam roller must sit on the base circle in the reference configuration: |P1 − C| = {d1:.6} mm, cam.base_radius + cam.roller_radius = {:.6} mm",
+                    i.cam.base_pitch_radius()
+                ),
+            ));
+        }
+        let d2 = i.p2.distance(i.eccentric.center);
+        if (d2 - i.eccentric.base_pitch_radius()).abs() > LAYOUT_TOLERANCE {
+            return Err(SynthesisError::layout(
+                "lever.eccentric_roller",
+                format!(
+                    "the eccentric roller must sit on the base circle in the reference configuration: |P2 − E| = {d2:.6} mm, eccentric.base_radius + eccentric.roller_radius = {:.6} mm",
+                    i.eccentric.base_pitch_radius()
+                ),
+            ));
+        }
+        if i.p1.distance(i.p2) < LAYOUT_TOLERANCE {
+            return Err(SynthesisError::layout(
+                "lever.eccentric_roller",
+                "coincides with the cam roller axle",
+            ));
+        }
+        let mut derived = Vec::new();
+        let guide_center = i.guide_center.unwrap_or(i.rocker.roller_center);
+        let r_g = i.p1.distance(guide_center);
+        if let Some(given) = i.guide_radius {
+            positive("guide.radius", given)?;
+            if (given - r_g).abs() > LAYOUT_TOLERANCE {
+                return Err(SynthesisError::layout(
+                    "guide.radius",
+                    format!("given {given:.6} mm, but the guide point lies {r_g:.6} mm from the guide centre"),
+                ));
+            }
+        }
+        derived.push(Derivation {
+            field: "guide.radius",
+            value: r_g,
+            given: i.guide_radius,
+            tolerance: LAYOUT_TOLERANCE,
+        });
+        if r_g <= i.rocker.roller_radius {
+            return Err(SynthesisError::layout(
+                "guide.radius",
+                format!("{r_g:.3} mm leaves no zero-lift arc (must exceed rocker.roller_radius)"),
+            ));
+        }
+        let mut layout = Layout {
+            cam: i.cam,
+            eccentric: Disk {
+                max_lift: i.eccentric_max_lift.unwrap_or(f64::NAN),
+                ..i.eccentric
+            },
+            p1: i.p1,
+            p2: i.p2,
+            guide: Circle::new(guide_center, r_g),
+            rocker: i.rocker,
+            valve_direction: i.valve_direction * (1.0 / ulen),
+            valve_max_lift: i.valve_max_lift,
+            transfer: i.transfer,
+        };
+        // The rocker must be able to reach V_max.
+        layout
+            .rocker_angle_for_lift(layout.valve_max_lift)
+            .map_err(|_| {
+                SynthesisError::layout(
+                    "valve.max_lift",
+                    format!(
+                        "{} mm is beyond what the rocker can open",
+                        layout.valve_max_lift
+                    ),
+                )
+            })?;
+        // Both synthesis end positions must exist.
+        layout
+            .p1_at(0.0)
+            .map_err(|e| SynthesisError::layout("guide", e.to_string()))?;
+        layout.p1_at(layout.cam.max_lift).map_err(|e| {
+            SynthesisError::layout(
+                "cam.max_lift",
+                format!("the lever jams at full cam lift: {e}"),
+            )
+        })?;
+        let h2 = layout.corner_eccentric_lift()?;
+        if let Some(given) = i.eccentric_max_lift {
+            if (given - h2).abs() > LAYOUT_TOLERANCE {
+                return Err(SynthesisError::layout(
+                    "eccentric.max_lift",
+                    format!(
+                        "given {given:.6} mm, but the zero-lift corners need {h2:.6} mm (margin {:+.6} mm)",
+                        given - h2
+                    ),
+                ));
+            }
+        }
+        layout.eccentric.max_lift = h2;
+        derived.push(Derivation {
+            field: "eccentric.max_lift",
+            value: h2,
+            given: i.eccentric_max_lift,
+            tolerance: LAYOUT_TOLERANCE,
+        });
+        Ok((layout, derived))
+    }
+
+    /// |P2 − P1|, the lever's roller-axle distance.
+    #[inline]
+    pub fn axle_distance(&self) -> f64 {
+        self.p1.distance(self.p2)
+    }
+
+    /// Which intersection of the lift circle with the guide P1 takes (left of C → O_g or right),
+    /// fixed by the reference configuration.
+    #[inline]
+    fn p1_side(&self) -> f64 {
+        (self.guide.center - self.cam.center).cross(self.p1 - self.cam.center)
+    }
+
+    #[inline]
+    fn p2_side(&self) -> f64 {
+        (self.eccentric.center - self.p1).cross(self.p2 - self.p1)
+    }
+
+    /// P1 at cam lift `h1` (roller centre on the circle of radius base pitch + h1 about C, and on
+    /// the guide): exact closed form.
+    ///
+    /// # Errors
+    ///
+    /// The circles do not meet (the lever leaves the guide: a jam).
+    pub fn p1_at(&self, h1: f64) -> Result<Point, hvvt_geometry::GeometryError> {
+        let lift = Circle::new(self.cam.center, self.cam.base_pitch_radius() + h1);
+        Ok(lift.intersect(&self.guide)?.on_side(self.p1_side()))
+    }
+
+    /// P2 at eccentric lift `h2` with P1 at `p1`: exact closed form.
+    ///
+    /// # Errors
+    ///
+    /// The circles do not meet.
+    pub fn p2_at(&self, p1: Point, h2: f64) -> Result<Point, hvvt_geometry::GeometryError> {
+        let lever = Circle::new(p1, self.axle_distance());
+        let lift = Circle::new(
+            self.eccentric.center,
+            self.eccentric.base_pitch_radius() + h2,
+        );
+        let m = lever.intersect(&lift)?;
+        // Side of the line P1 → E that P2 lies on, as in the reference configuration.
+        let side = self.p2_side();
+        let e = self.eccentric.center - p1;
+        Ok(if e.cross(m.left - p1).signum() == side.signum() {
+            m.left
+        } else {
+            m.right
+        })
+    }
+
+    /// The lever pose with the cam roller axle at `p1` and the eccentric roller axle at `p2`.
+    #[inline]
+    pub fn lever_pose(&self, p1: Point, p2: Point) -> Rigid {
+        let d = self.axle_distance();
+        let rot = Rot::between_unit((self.p2 - self.p1) * (1.0 / d), (p2 - p1) * (1.0 / d));
+        Rigid::carrying(self.p1, p1, rot)
+    }
+
+    /// The lever pose at cam lift `h1` and eccentric lift `h2`.
+    ///
+    /// # Errors
+    ///
+    /// A jam: the lever cannot reach that position.
+    pub fn pose_at(&self, h1: f64, h2: f64) -> Result<Rigid, hvvt_geometry::GeometryError> {
+        let p1 = self.p1_at(h1)?;
+        let p2 = self.p2_at(p1, h2)?;
+        Ok(self.lever_pose(p1, p2))
+    }
+
+    /// The rocker-roller centre P3(α) for rocker angle α (counter-clockwise positive).
+    #[inline]
+    pub fn rocker_roller_at(&self, rot: Rot) -> Point {
+        self.rocker.pivot + rot.apply(self.rocker.roller_center - self.rocker.pivot)
+    }
+
+    /// Valve lift for a rocker rotation: `v = (Q(α) − Q(0)) · u`, exact for a circular pad on a
+    /// flat valve tip.
+    #[inline]
+    pub fn valve_lift(&self, rot: Rot) -> f64 {
+        let q = self.rocker.pad_center - self.rocker.pivot;
+        (rot.apply(q) - q).dot(self.valve_direction)
+    }
+
+    /// The rocker angle that gives valve lift `v` (the branch through α = 0).
+    ///
+    /// # Errors
+    ///
+    /// The rocker cannot reach that lift.
+    pub fn rocker_angle_for_lift(&self, v: f64) -> Result<f64, hvvt_geometry::GeometryError> {
+        let q = self.rocker.pad_center - self.rocker.pivot;
+        let a = q.dot(self.valve_direction);
+        let b = q.perp().dot(self.valve_direction);
+        let r = a.hypot(b);
+        let c = (v + a) / r;
+        if !(-1.0..=1.0).contains(&c) {
+            return Err(hvvt_geometry::GeometryError::InvalidArgument(
+                "valve lift beyond the rocker's reach",
+            ));
+        }
+        let phi0 = b.atan2(a);
+        // At v = 0, c·r = a and acos(c) = |φ0|: the branch through zero.
+        Ok(phi0 - phi0.signum() * c.acos())
+    }
+
+    /// Polar angle, about G, of the closed rocker-roller centre seen in the lever frame of
+    /// `pose`: where on the zero-lift circle the roller sits.
+    #[inline]
+    pub fn roller_angle_in_lever(&self, pose: &Rigid) -> f64 {
+        let p3 = pose.inverse().apply(self.rocker.roller_center);
+        (p3 - self.p1).angle()
+    }
+
+    /// The eccentric maximum lift H2 that puts the rocker roller at the same point of the
+    /// working curve at both zero-lift corners, (h1 = 0, h2 = H2) and (h1 = H1, h2 = 0)
+    /// (DESIGN §3.2).
+    ///
+    /// # Tolerance
+    ///
+    /// The corner angles agree within 1e-13 rad, i.e. the roller positions within
+    /// 1e-13·R_g mm (far below the 1e-6 mm the issue asks for).
+    ///
+    /// # Errors
+    ///
+    /// No eccentric lift closes the corners, or the lever jams on the way.
+    pub fn corner_eccentric_lift(&self) -> Result<f64, SynthesisError> {
+        let pose_b = self.pose_at(self.cam.max_lift, 0.0).map_err(|e| {
+            SynthesisError::layout(
+                "cam.max_lift",
+                format!("the lever jams at full cam lift: {e}"),
+            )
+        })?;
+        let target = self.roller_angle_in_lever(&pose_b);
+        let p1a = self.p1;
+        let f = |h2: f64| -> Result<f64, hvvt_geometry::GeometryError> {
+            let p2 = self.p2_at(p1a, h2)?;
+            let pose = self.lever_pose(p1a, p2);
+            Ok(hvvt_geometry::wrap_angle(
+                self.roller_angle_in_lever(&pose) - target,
+            ))
+        };
+        // Scan outward for a sign change: the angle changes monotonically with h2 in a sane
+        // layout; the scan also finds where the lever jams.
+        let f0 = f(0.0).map_err(|e| SynthesisError::layout("eccentric", e.to_string()))?;
+        if f0 == 0.0 {
+            return Err(SynthesisError::layout(
+                "eccentric.max_lift",
+                "full cam lift alone leaves the roller at the transition: the eccentric has nothing to do",
+            ));
+        }
+        let step = 0.05 * self.eccentric.base_pitch_radius().max(self.cam.max_lift);
+        let (mut lo, mut flo) = (0.0, f0);
+        let mut hi = f64::NAN;
+        for k in 1..=400 {
+            let h = k as f64 * step * 0.1;
+            let fh = match f(h) {
+                Ok(v) => v,
+                Err(e) => {
+                    return Err(SynthesisError::layout(
+                        "eccentric",
+                        format!("no eccentric lift up to {h:.3} mm closes the zero-lift corners before the lever jams ({e})"),
+                    ))
+                }
+            };
+            if fh.signum() != flo.signum() {
+                hi = h;
+                break;
+            }
+            lo = h;
+            flo = fh;
+        }
+        if hi.is_nan() {
+            return Err(SynthesisError::layout(
+                "eccentric",
+                "no eccentric lift closes the zero-lift corners: the eccentric turns the lever the wrong way or too little",
+            ));
+        }
+        let g = |h: f64| {
+            let v = f(h).unwrap_or(f64::NAN);
+            let dh = 1e-7;
+            let d = (f(h + dh).unwrap_or(f64::NAN) - f(h - dh).unwrap_or(f64::NAN)) / (2.0 * dh);
+            (v, d)
+        };
+        let root = hvvt_geometry::roots::bracketed(g, lo, hi, 1e-14, 1e-13, 200).map_err(|e| {
+            SynthesisError::geometry("eccentric maximum lift from the zero-lift corners", e)
+        })?;
+        Ok(root.x)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// The reference layout of `profiles/opening-duration.toml`, kept in step with it.
+    pub(crate) fn reference_input() -> LayoutInput {
+        LayoutInput {
+            cam: Disk {
+                center: Point::new(-2.0, 53.0),
+                sense: Sense::Ccw,
+                base_radius: 16.0,
+                max_lift: 8.0,
+                roller_radius: 8.0,
+            },
+            eccentric: Disk {
+                center: Point::new(46.0, 33.0),
+                sense: Sense::Cw,
+                base_radius: 16.0,
+                max_lift: f64::NAN,
+                roller_radius: 8.0,
+            },
+            eccentric_max_lift: None,
+            p1: Point::new(22.0, 53.0),
+            p2: Point::new(22.0, 33.0),
+            guide_point: None,
+            guide_center: None,
+            guide_radius: None,
+            rocker: Rocker {
+                pivot: Point::new(0.0, 0.0),
+                roller_center: Point::new(22.0, 8.0),
+                roller_radius: 8.0,
+                pad_center: Point::new(40.0, 0.0),
+                pad_radius: 10.0,
+            },
+            valve_direction: Vec2::new(0.0, -1.0),
+            valve_max_lift: 9.0,
+            transfer: Transfer::Linear,
+        }
+    }
+
+    #[test]
+    fn derived_h2_closes_both_corners() {
+        let (l, _) = Layout::resolve(&reference_input()).unwrap();
+        let a = l.pose_at(0.0, l.eccentric.max_lift).unwrap();
+        let b = l.pose_at(l.cam.max_lift, 0.0).unwrap();
+        let pa = a.inverse().apply(l.rocker.roller_center);
+        let pb = b.inverse().apply(l.rocker.roller_center);
+        assert!(pa.distance(pb) < 1e-6, "corners {pa:?} vs {pb:?}");
+        assert!(
+            l.eccentric.max_lift > 0.5 && l.eccentric.max_lift < 15.0,
+            "H2 = {}",
+            l.eccentric.max_lift
+        );
+    }
+
+    #[test]
+    fn rocker_angle_inverts_valve_lift() {
+        let (l, _) = Layout::resolve(&reference_input()).unwrap();
+        for k in 0..=20 {
+            let v = k as f64 * 0.45;
+            let a = l.rocker_angle_for_lift(v).unwrap();
+            assert!((l.valve_lift(Rot::new(a)) - v).abs() < 1e-12);
+        }
+        assert_eq!(l.rocker_angle_for_lift(0.0).unwrap(), 0.0);
+    }
+
+    #[test]
+    fn inconsistent_inputs_name_their_field() {
+        let mut i = reference_input();
+        i.cam.base_radius = -1.0;
+        assert!(
+            matches!(Layout::resolve(&i), Err(SynthesisError::Layout { field, .. }) if field == "cam.base_radius")
+        );
+        let mut i = reference_input();
+        i.p1 = Point::new(22.0, 54.0);
+        assert!(
+            matches!(Layout::resolve(&i), Err(SynthesisError::Layout { field, .. }) if field == "lever.cam_roller")
+        );
+        let mut i = reference_input();
+        i.eccentric_max_lift = Some(1.0);
+        let e = Layout::resolve(&i).unwrap_err();
+        assert!(e.to_string().contains("eccentric.max_lift"), "{e}");
+    }
+}

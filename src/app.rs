@@ -1,0 +1,508 @@
+//! Resolved settings and the commands.
+
+use crate::args::{Args, Command};
+use crate::spec::{Loaded, SpecError};
+use clap::Parser;
+use hvvt_export::table::{to_json, Outputs, Table};
+use hvvt_geometry::ParamCurve;
+use hvvt_kinematics::{Mechanism, Run, RunOptions, Summary};
+use hvvt_synthesis::{Design, DiskProfile};
+use serde_json::json;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Exit code for bad input, an infeasible layout, a failed solve or an I/O failure.
+pub const EXIT_ERROR: u8 = 2;
+
+/// The reference design run by `hvvt demo`.
+pub const REFERENCE_SPEC: &str = include_str!("../profiles/opening-duration.toml");
+
+/// An error of a command: one message, exit code 2.
+#[derive(Debug)]
+pub struct AppError(pub String);
+
+impl fmt::Display for AppError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl From<SpecError> for AppError {
+    fn from(e: SpecError) -> AppError {
+        AppError(e.message)
+    }
+}
+
+/// Parses the arguments and runs the command.
+pub fn run() -> Result<ExitCode, AppError> {
+    let args = Args::parse();
+    match args.command {
+        Command::Synth { spec, output } => {
+            let loaded = Loaded::read(&spec)?;
+            let design = synthesize(&loaded)?;
+            let mut out = Outputs::new();
+            synth_outputs(&loaded, &design, &output, &mut out)?;
+            let written = commit(out)?;
+            report_synthesis(&design);
+            println!("wrote {} files to {}", written, output.display());
+        }
+        Command::Simulate {
+            spec,
+            phase,
+            output,
+            step,
+            threshold,
+            json,
+        } => {
+            let loaded = Loaded::read(&spec)?;
+            let settings = SimSettings::resolve(&loaded, phase.as_deref(), step, threshold)?;
+            let design = synthesize(&loaded)?;
+            let mech = Mechanism::from_design(&design);
+            let runs = simulate(&design, &mech, &settings)?;
+            let mut out = Outputs::new();
+            for r in &runs {
+                out.add(
+                    output.join(phase_file_name(r.phase.to_degrees())),
+                    run_table(r).to_csv(),
+                );
+            }
+            commit(out)?;
+            let summaries: Vec<Summary> = runs.iter().map(|r| r.summary).collect();
+            if json {
+                println!("{}", summary_json(&summaries));
+            } else {
+                print!("{}", summary_table(&summaries, settings.options.threshold));
+            }
+        }
+        Command::Demo { output } => {
+            let loaded = Loaded::parse(
+                Path::new("profiles/opening-duration.toml (embedded)"),
+                REFERENCE_SPEC.to_string(),
+            )?;
+            let settings = SimSettings::resolve(&loaded, None, None, None)?;
+            let design = synthesize(&loaded)?;
+            let mech = Mechanism::from_design(&design);
+            let runs = simulate(&design, &mech, &settings)?;
+            let mut out = Outputs::new();
+            synth_outputs(&loaded, &design, &output, &mut out)?;
+            out.add(output.join("design.toml"), REFERENCE_SPEC);
+            for r in &runs {
+                out.add(
+                    output.join(phase_file_name(r.phase.to_degrees())),
+                    run_table(r).to_csv(),
+                );
+            }
+            let summaries: Vec<Summary> = runs.iter().map(|r| r.summary).collect();
+            let table = summary_table(&summaries, settings.options.threshold);
+            out.add(output.join("summary.txt"), table.clone());
+            out.add(output.join("summary.json"), summary_json(&summaries));
+            let written = commit(out)?;
+            report_synthesis(&design);
+            print!("{table}");
+            println!("wrote {} files to {}", written, output.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn commit(out: Outputs) -> Result<usize, AppError> {
+    out.commit().map(|v| v.len()).map_err(|(p, e)| {
+        AppError(format!(
+            "{}: cannot write: {e} (nothing was written)",
+            p.display()
+        ))
+    })
+}
+
+fn synthesize(loaded: &Loaded) -> Result<Design, AppError> {
+    let input = loaded.design_input()?;
+    Design::synthesize(&input).map_err(|e| AppError::from(loaded.synthesis_error(&e)))
+}
+
+fn report_synthesis(design: &Design) {
+    for d in &design.derivations {
+        match d.given {
+            Some(g) => eprintln!(
+                "{} = {:.6} mm (given {:.6}, checked within {:e} mm)",
+                d.field, d.value, g, d.tolerance
+            ),
+            None => eprintln!("{} = {:.6} mm (derived)", d.field, d.value),
+        }
+    }
+    if design.working.corner > 1e-9 {
+        eprintln!(
+            "note: the working curve has a {:.3}° corner at the transition point (linear transfer law; set working_curve.transfer = \"ramp\" to blend it)",
+            design.working.corner.to_degrees()
+        );
+    }
+    for p in [&design.cam, &design.eccentric] {
+        for (a, b) in &p.undercut {
+            eprintln!(
+                "warning: {} undercut from {:.1}° to {:.1}°: pitch radius of curvature below the roller radius {} mm (minimum {:.3} mm)",
+                p.which.name(),
+                a.to_degrees(),
+                b.to_degrees(),
+                p.roller_radius,
+                p.min_convex_pitch_radius.0
+            );
+        }
+    }
+}
+
+/// Resolved simulation settings.
+pub struct SimSettings {
+    /// Phases, radians.
+    pub phases: Vec<f64>,
+    /// Run options.
+    pub options: RunOptions,
+}
+
+impl SimSettings {
+    fn resolve(
+        loaded: &Loaded,
+        phase: Option<&str>,
+        step: Option<f64>,
+        threshold: Option<f64>,
+    ) -> Result<SimSettings, AppError> {
+        let sim = &loaded.spec.simulation;
+        let step = step.unwrap_or(sim.step);
+        let threshold = threshold.unwrap_or(sim.threshold);
+        if !(step > 0.0 && step <= 10.0) || ((360.0 / step) - (360.0 / step).round()).abs() > 1e-9 {
+            return Err(AppError(format!(
+                "--step / simulation.step: {step}° must divide 360° and lie in (0°, 10°]"
+            )));
+        }
+        if !(threshold > 0.0) || !threshold.is_finite() {
+            return Err(AppError(format!(
+                "--threshold / simulation.threshold: {threshold} mm must be a positive lift"
+            )));
+        }
+        let phases_deg = match phase {
+            Some(p) => parse_phases(p).map_err(|e| AppError(format!("--phase {p}: {e}")))?,
+            None => match sim.phase {
+                Some([a, b]) => range(a, b, sim.phase_step)
+                    .map_err(|e| AppError::from(loaded.error("simulation.phase", e)))?,
+                None => {
+                    return Err(AppError::from(loaded.error(
+                        "simulation.phase",
+                        "no usable phase range in the spec; give --phase",
+                    )))
+                }
+            },
+        };
+        Ok(SimSettings {
+            phases: phases_deg.iter().map(|p| p.to_radians()).collect(),
+            options: RunOptions {
+                step: step.to_radians(),
+                threshold,
+                event: None,
+            },
+        })
+    }
+}
+
+fn range(a: f64, b: f64, step: f64) -> Result<Vec<f64>, String> {
+    if !(a.is_finite() && b.is_finite()) || !(step > 0.0) {
+        return Err("phase range needs finite ends and a positive step".into());
+    }
+    if b < a {
+        return Err(format!("range {a}:{b} runs backwards"));
+    }
+    let n = ((b - a) / step + 1e-9).floor() as usize;
+    if n > 10_000 {
+        return Err(format!("{} phases are too many", n + 1));
+    }
+    Ok((0..=n).map(|k| a + k as f64 * step).collect())
+}
+
+/// `60`, `60:140` (step 1°) or `60:140:10`.
+fn parse_phases(s: &str) -> Result<Vec<f64>, String> {
+    let nums: Result<Vec<f64>, _> = s.split(':').map(|x| x.trim().parse::<f64>()).collect();
+    let nums =
+        nums.map_err(|_| "expected degrees as PHASE, FROM:TO or FROM:TO:STEP".to_string())?;
+    match nums.as_slice() {
+        [p] if p.is_finite() => Ok(vec![*p]),
+        [a, b] => range(*a, *b, 1.0),
+        [a, b, st] => range(*a, *b, *st),
+        _ => Err("expected degrees as PHASE, FROM:TO or FROM:TO:STEP".into()),
+    }
+}
+
+fn simulate(
+    design: &Design,
+    mech: &Mechanism,
+    settings: &SimSettings,
+) -> Result<Vec<Run>, AppError> {
+    let options = RunOptions {
+        event: design.event_window(),
+        ..settings.options
+    };
+    settings
+        .phases
+        .iter()
+        .map(|&p| Run::simulate(mech, p, &options).map_err(|e| AppError(e.to_string())))
+        .collect()
+}
+
+fn phase_file_name(phase_deg: f64) -> String {
+    format!("lift_phase_{phase_deg:.1}.csv")
+}
+
+fn run_table(r: &Run) -> Table {
+    let mut t = Table::new(&[
+        "cam_angle_deg",
+        "crank_angle_deg",
+        "lift_mm",
+        "velocity_mm_per_rad",
+        "acceleration_mm_per_rad2",
+        "jerk_mm_per_rad3",
+    ]);
+    for i in 0..r.lift.len() {
+        t.push(vec![
+            r.cam_angle[i].to_degrees(),
+            r.crank_angle_deg(i),
+            r.lift[i],
+            r.velocity[i],
+            r.acceleration[i],
+            r.jerk[i],
+        ]);
+    }
+    t
+}
+
+fn summary_json(s: &[Summary]) -> String {
+    let phases: Vec<_> = s
+        .iter()
+        .map(|x| {
+            json!({
+                "phase_deg": x.phase_deg,
+                "max_lift_mm": x.max_lift,
+                "duration_degca": x.duration_degca,
+                "acc_max_mm_per_rad2": x.acc_max,
+                "acc_min_mm_per_rad2": x.acc_min,
+                "unwanted_lift_mm": x.unwanted_lift,
+            })
+        })
+        .collect();
+    to_json(&json!({ "phases": phases })).unwrap_or_default()
+}
+
+fn summary_table(s: &[Summary], threshold: f64) -> String {
+    let mut out = format!(
+        "{:>9} {:>12} {:>16} {:>14} {:>14} {:>14}\n",
+        "phase°",
+        "max lift mm",
+        format!("dur@{threshold}mm degCA"),
+        "a_max mm/rad²",
+        "a_min mm/rad²",
+        "unwanted mm"
+    );
+    for x in s {
+        let unwanted = x
+            .unwanted_lift
+            .map_or("-".to_string(), |u| format!("{u:.6}"));
+        out += &format!(
+            "{:>9.2} {:>12.6} {:>16.3} {:>14.3} {:>14.3} {:>14}\n",
+            x.phase_deg, x.max_lift, x.duration_degca, x.acc_max, x.acc_min, unwanted
+        );
+    }
+    out
+}
+
+fn disk_table(p: &DiskProfile) -> Table {
+    let mut t = Table::new(&[
+        "x",
+        "y",
+        "disk_angle_deg",
+        "roller_lift_mm",
+        "pitch_x",
+        "pitch_y",
+        "normal_x",
+        "normal_y",
+        "radius_of_curvature_mm",
+        "pitch_radius_of_curvature_mm",
+    ]);
+    // In the order of increasing polar angle: the contour runs counter-clockwise.
+    let mut samples: Vec<_> = p.samples.iter().collect();
+    let unwrap = |s: &hvvt_synthesis::PitchSample| s.psi;
+    samples.sort_by(|a, b| unwrap(a).total_cmp(&unwrap(b)));
+    for s in samples {
+        let psi = s.psi;
+        let pitch = p.pitch.point(psi);
+        let c = p.contour_point(psi);
+        let n = -p.pitch.left_normal(psi);
+        let rho_p = 1.0 / p.pitch.curvature_at(psi);
+        t.push(vec![
+            c.x,
+            c.y,
+            s.angle.to_degrees(),
+            s.lift,
+            pitch.x,
+            pitch.y,
+            n.x,
+            n.y,
+            rho_p - p.roller_radius,
+            rho_p,
+        ]);
+    }
+    t
+}
+
+fn working_table(design: &Design) -> Result<Table, AppError> {
+    let wc = &design.working;
+    let l = &design.layout;
+    let mut t = Table::new(&[
+        "x",
+        "y",
+        "region",
+        "u",
+        "pitch_x",
+        "pitch_y",
+        "normal_x",
+        "normal_y",
+        "radius_of_curvature_mm",
+    ]);
+    let span = wc
+        .zero_lift_span(l)
+        .map_err(|e| AppError(format!("working curve zero-lift arc: {e}")))?;
+    let r = wc.arc_contour_radius();
+    let n_arc = 400;
+    for k in 0..n_arc {
+        // From the far end of the arc up to (not including) the transition point.
+        let a = wc.transition_angle - wc.direction * span * (1.0 - k as f64 / n_arc as f64);
+        let e = hvvt_geometry::Vec2::from_angle(a);
+        let c = wc.center + e * r;
+        let p = wc.center + e * wc.arc_pitch_radius;
+        t.push(vec![c.x, c.y, 0.0, f64::NAN, p.x, p.y, e.x, e.y, r]);
+    }
+    let n = 1000;
+    for k in 0..=n {
+        let u = k as f64 / n as f64;
+        let c = wc.contour_point(u);
+        let p = wc.pitch.eval(u);
+        let normal = wc.pitch.left_normal(u) * (-wc.toward_center);
+        let k_p = wc.pitch.curvature(u);
+        // Contour curvature radius, signed convex positive as seen from the roller side.
+        let rho = 1.0 / (k_p / (1.0 - wc.toward_center * wc.roller_radius * k_p));
+        t.push(vec![c.x, c.y, 1.0, u, p.x, p.y, normal.x, normal.y, rho]);
+    }
+    Ok(t)
+}
+
+fn input_table(curve: &hvvt_synthesis::lift::LiftCurve, step: f64) -> Table {
+    let mut t = Table::new(&[
+        "angle_deg",
+        "lift_mm",
+        "velocity_mm_per_rad",
+        "acceleration_mm_per_rad2",
+        "jerk_mm_per_rad3",
+    ]);
+    let n = (std::f64::consts::TAU / step).round() as usize;
+    for k in 0..n {
+        let a = k as f64 * std::f64::consts::TAU / n as f64;
+        let j = curve.eval(a);
+        t.push(vec![a.to_degrees(), j.v, j.d1, j.d2, j.d3]);
+    }
+    t
+}
+
+fn pt(p: hvvt_geometry::Point) -> serde_json::Value {
+    json!([p.x, p.y])
+}
+
+fn layout_json(loaded: &Loaded, design: &Design) -> Result<String, AppError> {
+    let l = &design.layout;
+    let wc = &design.working;
+    let disk = |d: &hvvt_synthesis::Disk, p: &DiskProfile| {
+        json!({
+            "center": pt(d.center),
+            "sense": d.sense.name(),
+            "base_radius_mm": d.base_radius,
+            "max_lift_mm": d.max_lift,
+            "roller_radius_mm": d.roller_radius,
+            "base_pitch_radius_mm": d.base_pitch_radius(),
+            "min_convex_pitch_radius_of_curvature_mm": p.min_convex_pitch_radius.0,
+            "undercut_deg": p.undercut.iter().map(|(a, b)| [a.to_degrees(), b.to_degrees()]).collect::<Vec<_>>(),
+        })
+    };
+    let v = json!({
+        "design": { "id": loaded.design_id(), "name": loaded.spec.design.name },
+        "conventions": {
+            "frame": "head frame, millimetres, y up; all points in the reference configuration (both rollers on their base circles, valve closed); the lever frame is the head frame there",
+            "angles": "radians in the API, degrees in files; counter-clockwise positive",
+            "disk_angles": "each disk's angle is measured in its own sense of rotation from the zero of its lift curve",
+            "phase": "theta_e = theta + phase",
+            "crank_angle": "2 x cam angle",
+            "part_frames": "disk contours: origin at the shaft centre, axes of the head frame at disk angle 0",
+            "valve_lift": "v = (Q(alpha) - Q(0)) . u",
+        },
+        "cam": disk(&l.cam, &design.cam),
+        "eccentric": disk(&l.eccentric, &design.eccentric),
+        "lever": {
+            "cam_roller": pt(l.p1),
+            "eccentric_roller": pt(l.p2),
+            "guide_point": pt(l.p1),
+            "axle_distance_mm": l.axle_distance(),
+        },
+        "guide": { "center": pt(l.guide.center), "radius_mm": l.guide.radius },
+        "rocker": {
+            "pivot": pt(l.rocker.pivot),
+            "roller_center": pt(l.rocker.roller_center),
+            "roller_radius_mm": l.rocker.roller_radius,
+            "pad_center": pt(l.rocker.pad_center),
+            "pad_radius_mm": l.rocker.pad_radius,
+        },
+        "valve": { "direction": [l.valve_direction.x, l.valve_direction.y], "max_lift_mm": l.valve_max_lift },
+        "working_curve": {
+            "transfer": format!("{:?}", l.transfer),
+            "zero_lift_arc": { "center": pt(wc.center), "radius_mm": wc.arc_contour_radius(), "pitch_radius_mm": wc.arc_pitch_radius },
+            "transition_point_pitch": pt(wc.transition),
+            "transition_point": pt(wc.contour_point(0.0)),
+            "corner_deg": wc.corner.to_degrees(),
+            "lift_area_direction": if wc.direction > 0.0 { "ccw about G" } else { "cw about G" },
+        },
+        "derived": design.derivations.iter().map(|d| json!({"field": d.field, "value_mm": d.value, "given_mm": d.given, "tolerance_mm": d.tolerance})).collect::<Vec<_>>(),
+    });
+    to_json(&v).map_err(|e| AppError(format!("layout.json: {e}")))
+}
+
+fn synth_outputs(
+    loaded: &Loaded,
+    design: &Design,
+    dir: &Path,
+    out: &mut Outputs,
+) -> Result<(), AppError> {
+    let step = loaded.spec.synthesis.step.to_radians();
+    let f = |n: &str| -> PathBuf { dir.join(n) };
+    out.add(f("cam_contour.csv"), disk_table(&design.cam).to_csv());
+    out.add(
+        f("eccentric_contour.csv"),
+        disk_table(&design.eccentric).to_csv(),
+    );
+    out.add(f("working_curve.csv"), working_table(design)?.to_csv());
+    out.add(
+        f("cam_input.csv"),
+        input_table(&design.cam_lift, step).to_csv(),
+    );
+    out.add(
+        f("eccentric_input.csv"),
+        input_table(&design.eccentric_lift, step).to_csv(),
+    );
+    out.add(f("layout.json"), layout_json(loaded, design)?);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phases_parse() {
+        assert_eq!(parse_phases("60").unwrap(), vec![60.0]);
+        assert_eq!(parse_phases("60:140:40").unwrap(), vec![60.0, 100.0, 140.0]);
+        assert_eq!(parse_phases("-10:-8").unwrap(), vec![-10.0, -9.0, -8.0]);
+        assert!(parse_phases("60:50").is_err());
+        assert!(parse_phases("sixty").is_err());
+    }
+}

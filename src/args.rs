@@ -1,0 +1,56 @@
+//! Raw command-line arguments (clap), kept apart from the resolved settings in `app`.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "hvvt",
+    version,
+    about = "Lay out, synthesise, simulate and export an HVVT valve train (two synchronously rotating cam disks)"
+)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Synthesise working curve, cam and eccentric; write contours (CSV), input curves and
+    /// layout.json.
+    Synth {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// Output directory.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+    },
+    /// Simulate the synthesised design at one or more phases; write one CSV per phase and print
+    /// a summary table.
+    Simulate {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// Phase in degrees: `60`, or a range `60:140` or `60:140:10` (from:to:step, inclusive).
+        /// Default: the spec's usable range.
+        #[arg(long, allow_hyphen_values = true)]
+        phase: Option<String>,
+        /// Output directory for the per-phase CSV files.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+        /// Cam-angle step in degrees (default: the spec's, 0.1).
+        #[arg(long)]
+        step: Option<f64>,
+        /// Lift threshold of the duration in mm (default: the spec's, 0.3).
+        #[arg(long)]
+        threshold: Option<f64>,
+        /// Print the summary as JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run the whole pipeline on the embedded reference design and write every output.
+    Demo {
+        /// Output directory.
+        #[arg(short, long, default_value = "hvvt-demo")]
+        output: PathBuf,
+    },
+}

@@ -1,0 +1,572 @@
+//! The design spec (TOML): raw deserialised fields, and their resolution into the library's
+//! inputs with errors that name the field and, where the text has it, file:line:column.
+//!
+//! `docs/spec.md` documents every field with its unit.
+
+use hvvt_geometry::{Point, Vec2};
+use hvvt_synthesis::law::Law;
+use hvvt_synthesis::lift::{LiftCurve, Segment};
+use hvvt_synthesis::{DesignInput, Disk, LayoutInput, Rocker, Sense, SynthesisError, Transfer};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// A spec error: the message, and where in the file it points when that is known.
+#[derive(Debug)]
+pub struct SpecError {
+    /// `file:line:column: ` or `file: ` prefix included.
+    pub message: String,
+}
+
+impl std::fmt::Display for SpecError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    #[serde(default)]
+    pub design: DesignMeta,
+    pub cam: DiskSpec,
+    pub eccentric: DiskSpec,
+    pub lever: LeverSpec,
+    #[serde(default)]
+    pub guide: GuideSpec,
+    pub rocker: RockerSpec,
+    pub valve: ValveSpec,
+    #[serde(default)]
+    pub working_curve: WorkingSpec,
+    #[serde(default)]
+    pub synthesis: SynthesisSpec,
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    #[serde(default)]
+    pub export: ExportSpec,
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct DesignMeta {
+    #[serde(default)]
+    pub id: String,
+    #[serde(default)]
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiskSpec {
+    pub center: [f64; 2],
+    pub sense: SenseSpec,
+    pub base_radius: f64,
+    pub max_lift: Option<f64>,
+    pub roller_radius: f64,
+    pub bore_diameter: Option<f64>,
+    pub lift: LiftSpec,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+pub enum SenseSpec {
+    Ccw,
+    Cw,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LiftSpec {
+    pub segments: Option<Vec<SegmentSpec>>,
+    /// CSV with columns `angle_deg`, `lift_mm`, relative to the spec file.
+    pub table: Option<PathBuf>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum SegmentSpec {
+    Rise {
+        law: String,
+        duration: f64,
+        to: Option<f64>,
+    },
+    Fall {
+        law: String,
+        duration: f64,
+        to: Option<f64>,
+    },
+    Plateau {
+        duration: f64,
+    },
+    Dwell {
+        duration: f64,
+    },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LeverSpec {
+    pub cam_roller: [f64; 2],
+    pub eccentric_roller: [f64; 2],
+    pub guide_point: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct GuideSpec {
+    pub center: Option<[f64; 2]>,
+    pub radius: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RockerSpec {
+    pub pivot: [f64; 2],
+    pub roller_center: [f64; 2],
+    pub roller_radius: f64,
+    pub pad_center: [f64; 2],
+    pub pad_radius: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValveSpec {
+    pub direction: [f64; 2],
+    pub max_lift: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkingSpec {
+    #[serde(default = "default_transfer")]
+    pub transfer: String,
+    pub ramp: Option<f64>,
+    #[serde(default = "default_working_intervals")]
+    pub intervals: usize,
+}
+
+impl Default for WorkingSpec {
+    fn default() -> Self {
+        WorkingSpec {
+            transfer: default_transfer(),
+            ramp: None,
+            intervals: default_working_intervals(),
+        }
+    }
+}
+
+fn default_transfer() -> String {
+    "linear".into()
+}
+fn default_working_intervals() -> usize {
+    1000
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SynthesisSpec {
+    /// Disk-angle spacing of the pitch points, degrees.
+    #[serde(default = "default_step")]
+    pub step: f64,
+}
+
+impl Default for SynthesisSpec {
+    fn default() -> Self {
+        SynthesisSpec {
+            step: default_step(),
+        }
+    }
+}
+
+fn default_step() -> f64 {
+    0.1
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Cam-angle step, degrees.
+    #[serde(default = "default_step")]
+    pub step: f64,
+    /// Lift threshold of the duration, mm.
+    #[serde(default = "default_threshold")]
+    pub threshold: f64,
+    /// Usable phase range `[from, to]`, degrees.
+    pub phase: Option<[f64; 2]>,
+    /// Phase step over the usable range, degrees.
+    #[serde(default = "default_phase_step")]
+    pub phase_step: f64,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        SimulationSpec {
+            step: default_step(),
+            threshold: default_threshold(),
+            phase: None,
+            phase_step: default_phase_step(),
+        }
+    }
+}
+
+fn default_threshold() -> f64 {
+    0.3
+}
+fn default_phase_step() -> f64 {
+    10.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExportSpec {
+    /// Arc-fit tolerance, mm.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+}
+
+impl Default for ExportSpec {
+    fn default() -> Self {
+        ExportSpec {
+            tolerance: default_tolerance(),
+        }
+    }
+}
+
+fn default_tolerance() -> f64 {
+    0.0005
+}
+
+/// A spec read from text, with the text kept to locate errors.
+pub struct Loaded {
+    pub spec: Spec,
+    pub source: String,
+    pub path: PathBuf,
+}
+
+/// Line and column (1-based) of a byte offset.
+fn line_col(src: &str, offset: usize) -> (usize, usize) {
+    let before = &src[..offset.min(src.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+impl Loaded {
+    /// Parses spec text; `path` names it in messages and anchors relative table paths.
+    pub fn parse(path: &Path, source: String) -> Result<Loaded, SpecError> {
+        match toml::from_str::<Spec>(&source) {
+            Ok(spec) => Ok(Loaded {
+                spec,
+                source,
+                path: path.to_path_buf(),
+            }),
+            Err(e) => {
+                let at = e.span().map(|s| line_col(&source, s.start));
+                let msg = e.message().to_string();
+                let message = match at {
+                    Some((l, c)) => format!("{}:{l}:{c}: {msg}", path.display()),
+                    None => format!("{}: {msg}", path.display()),
+                };
+                Err(SpecError { message })
+            }
+        }
+    }
+
+    /// Reads and parses a spec file.
+    pub fn read(path: &Path) -> Result<Loaded, SpecError> {
+        let source = std::fs::read_to_string(path).map_err(|e| SpecError {
+            message: format!("{}: cannot read the spec: {e}", path.display()),
+        })?;
+        Loaded::parse(path, source)
+    }
+
+    /// `file:line:column: ` of a dotted field path (`cam.lift.segments[2].duration`), or
+    /// `file: ` when the text does not have it.
+    pub fn locate(&self, field: &str) -> String {
+        let at = locate_span(&self.source, field).map(|o| line_col(&self.source, o));
+        match at {
+            Some((l, c)) => format!("{}:{l}:{c}", self.path.display()),
+            None => self.path.display().to_string(),
+        }
+    }
+
+    /// An error about `field`, located.
+    pub fn error(&self, field: &str, reason: impl std::fmt::Display) -> SpecError {
+        SpecError {
+            message: format!("{}: {field}: {reason}", self.locate(field)),
+        }
+    }
+
+    /// A synthesis error, located where it names a field or a segment.
+    pub fn synthesis_error(&self, e: &SynthesisError) -> SpecError {
+        match e {
+            SynthesisError::Layout { field, reason } => self.error(field, reason),
+            SynthesisError::InputCurve {
+                curve,
+                segment: Some(i),
+                ..
+            } => SpecError {
+                message: format!(
+                    "{}: {e}",
+                    self.locate(&format!("{curve}.lift.segments[{i}]"))
+                ),
+            },
+            SynthesisError::InputCurve {
+                curve,
+                segment: None,
+                ..
+            } => SpecError {
+                message: format!("{}: {e}", self.locate(&format!("{curve}.lift"))),
+            },
+            SynthesisError::Geometry { .. } => SpecError {
+                message: format!("{}: {e}", self.path.display()),
+            },
+        }
+    }
+
+    /// The design id: the spec's, or the file stem.
+    pub fn design_id(&self) -> String {
+        if self.spec.design.id.is_empty() {
+            self.path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        } else {
+            self.spec.design.id.clone()
+        }
+    }
+
+    /// The synthesis input this spec describes.
+    pub fn design_input(&self) -> Result<DesignInput, SpecError> {
+        let s = &self.spec;
+        let pt = |a: [f64; 2]| Point::new(a[0], a[1]);
+        let sense = |x: SenseSpec| match x {
+            SenseSpec::Ccw => Sense::Ccw,
+            SenseSpec::Cw => Sense::Cw,
+        };
+        let max_lift = s.cam.max_lift.ok_or_else(|| {
+            self.error("cam.max_lift", "missing: the cam's maximum lift H1 in mm")
+        })?;
+        let transfer = match s.working_curve.transfer.as_str() {
+            "linear" => {
+                if s.working_curve.ramp.is_some() {
+                    return Err(self.error(
+                        "working_curve.ramp",
+                        "given, but working_curve.transfer is \"linear\"; set transfer = \"ramp\"",
+                    ));
+                }
+                Transfer::Linear
+            }
+            "ramp" => Transfer::Ramp {
+                u_r: s.working_curve.ramp.ok_or_else(|| {
+                    self.error(
+                        "working_curve.ramp",
+                        "missing: the ramp's share of the cam lift, in (0, 1)",
+                    )
+                })?,
+            },
+            other => {
+                return Err(self.error(
+                    "working_curve.transfer",
+                    format!("unknown transfer law \"{other}\" (use \"linear\" or \"ramp\")"),
+                ))
+            }
+        };
+        let layout = LayoutInput {
+            cam: Disk {
+                center: pt(s.cam.center),
+                sense: sense(s.cam.sense),
+                base_radius: s.cam.base_radius,
+                max_lift,
+                roller_radius: s.cam.roller_radius,
+            },
+            eccentric: Disk {
+                center: pt(s.eccentric.center),
+                sense: sense(s.eccentric.sense),
+                base_radius: s.eccentric.base_radius,
+                max_lift: f64::NAN,
+                roller_radius: s.eccentric.roller_radius,
+            },
+            eccentric_max_lift: s.eccentric.max_lift,
+            p1: pt(s.lever.cam_roller),
+            p2: pt(s.lever.eccentric_roller),
+            guide_point: s.lever.guide_point.map(pt),
+            guide_center: s.guide.center.map(pt),
+            guide_radius: s.guide.radius,
+            rocker: Rocker {
+                pivot: pt(s.rocker.pivot),
+                roller_center: pt(s.rocker.roller_center),
+                roller_radius: s.rocker.roller_radius,
+                pad_center: pt(s.rocker.pad_center),
+                pad_radius: s.rocker.pad_radius,
+            },
+            valve_direction: Vec2::new(s.valve.direction[0], s.valve.direction[1]),
+            valve_max_lift: s.valve.max_lift,
+            transfer,
+        };
+        let step = s.synthesis.step;
+        if !(step > 0.0 && step <= 5.0) || ((360.0 / step) - (360.0 / step).round()).abs() > 1e-9 {
+            return Err(self.error(
+                "synthesis.step",
+                format!("{step}° must divide 360° and lie in (0°, 5°]"),
+            ));
+        }
+        if !(50..=100_000).contains(&s.working_curve.intervals) {
+            return Err(self.error("working_curve.intervals", "must lie in [50, 100000]"));
+        }
+        Ok(DesignInput {
+            layout,
+            cam_lift: self.lift_curve("cam", &s.cam.lift, s.valve.max_lift)?,
+            eccentric_lift: self.lift_curve("eccentric", &s.eccentric.lift, s.valve.max_lift)?,
+            step: step.to_radians(),
+            working_intervals: s.working_curve.intervals,
+        })
+    }
+
+    fn lift_curve(&self, name: &str, l: &LiftSpec, vmax: f64) -> Result<LiftCurve, SpecError> {
+        match (&l.segments, &l.table) {
+            (Some(_), Some(_)) => Err(self.error(
+                &format!("{name}.lift"),
+                "give either segments or table, not both",
+            )),
+            (None, None) => Err(self.error(
+                &format!("{name}.lift"),
+                "missing: segments = [...] or table = \"file.csv\"",
+            )),
+            (Some(segs), None) => {
+                let mut out = Vec::with_capacity(segs.len());
+                for (i, sg) in segs.iter().enumerate() {
+                    let law = |n: &str| {
+                        Law::parse(name, Some(i), n).map_err(|e| self.synthesis_error(&e))
+                    };
+                    out.push(match sg {
+                        SegmentSpec::Rise {
+                            law: n,
+                            duration,
+                            to,
+                        } => Segment::Rise {
+                            law: law(n)?,
+                            duration_deg: *duration,
+                            to_mm: *to,
+                        },
+                        SegmentSpec::Fall {
+                            law: n,
+                            duration,
+                            to,
+                        } => Segment::Fall {
+                            law: law(n)?,
+                            duration_deg: *duration,
+                            to_mm: *to,
+                        },
+                        SegmentSpec::Plateau { duration } => Segment::Plateau {
+                            duration_deg: *duration,
+                        },
+                        SegmentSpec::Dwell { duration } => Segment::Dwell {
+                            duration_deg: *duration,
+                        },
+                    });
+                }
+                LiftCurve::from_segments(name, vmax, &out).map_err(|e| self.synthesis_error(&e))
+            }
+            (None, Some(table)) => {
+                let path = self.path.parent().unwrap_or(Path::new(".")).join(table);
+                let field = format!("{name}.lift.table");
+                let mut rdr = csv::Reader::from_path(&path)
+                    .map_err(|e| self.error(&field, format!("{}: {e}", path.display())))?;
+                let headers = rdr
+                    .headers()
+                    .map_err(|e| self.error(&field, format!("{}: {e}", path.display())))?
+                    .clone();
+                let col = |n: &str| headers.iter().position(|h| h.trim() == n);
+                let (Some(ia), Some(il)) = (col("angle_deg"), col("lift_mm")) else {
+                    return Err(self.error(
+                        &field,
+                        format!("{}: needs columns angle_deg and lift_mm", path.display()),
+                    ));
+                };
+                let (mut angles, mut lifts) = (Vec::new(), Vec::new());
+                for (k, rec) in rdr.records().enumerate() {
+                    let rec =
+                        rec.map_err(|e| self.error(&field, format!("{}: {e}", path.display())))?;
+                    let num = |i: usize| -> Result<f64, SpecError> {
+                        rec.get(i)
+                            .and_then(|v| v.trim().parse::<f64>().ok())
+                            .ok_or_else(|| {
+                                self.error(
+                                    &field,
+                                    format!("{}:{}: not a number", path.display(), k + 2),
+                                )
+                            })
+                    };
+                    angles.push(num(ia)?);
+                    lifts.push(num(il)?);
+                }
+                LiftCurve::from_table(name, &angles, &lifts).map_err(|e| self.synthesis_error(&e))
+            }
+        }
+    }
+}
+
+/// Byte offset of a dotted field path in TOML text: tables, keys and `[i]` array indices.
+fn locate_span(src: &str, field: &str) -> Option<usize> {
+    let doc = toml_edit::ImDocument::parse(src).ok()?;
+    let mut item: &toml_edit::Item = doc.as_item();
+    let mut best: Option<usize> = None;
+    for part in field.split('.') {
+        let (key, index) = match part.split_once('[') {
+            Some((k, rest)) => (k, rest.trim_end_matches(']').parse::<usize>().ok()),
+            None => (part, None),
+        };
+        let table = item.as_table_like()?;
+        let (k, next) = table.get_key_value(key)?;
+        best = next.span().or_else(|| k.span()).map(|s| s.start).or(best);
+        item = next;
+        if let Some(i) = index {
+            let arr = item.as_array()?;
+            let v = arr.get(i)?;
+            best = v.span().map(|s| s.start).or(best);
+            match v.as_inline_table() {
+                Some(_) => {
+                    // Descend into an inline table of an array: re-wrap as an item.
+                    return locate_in_inline(
+                        v,
+                        field.split_once(&format!("{part}.")).map(|x| x.1),
+                        best,
+                    );
+                }
+                None => return best,
+            }
+        }
+    }
+    best
+}
+
+fn locate_in_inline(
+    v: &toml_edit::Value,
+    rest: Option<&str>,
+    best: Option<usize>,
+) -> Option<usize> {
+    let Some(rest) = rest else { return best };
+    let t = v.as_inline_table()?;
+    let key = rest.split('.').next()?;
+    t.get(key).and_then(|x| x.span()).map(|s| s.start).or(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SRC: &str = "[cam]\nbase_radius = 16.0\n\n[cam.lift]\nsegments = [\n  { kind = \"rise\", law = \"4-5-6-7\", duration = 60.0 },\n  { kind = \"dwell\", duration = 300.0 },\n]\n";
+
+    #[test]
+    fn fields_are_located_by_line_and_column() {
+        let o = locate_span(SRC, "cam.base_radius").unwrap();
+        assert_eq!(line_col(SRC, o), (2, 15));
+        let o = locate_span(SRC, "cam.lift.segments[1]").unwrap();
+        assert_eq!(line_col(SRC, o).0, 7);
+        let o = locate_span(SRC, "cam.lift.segments[0].duration").unwrap();
+        assert_eq!(line_col(SRC, o), (6, 50));
+        assert!(locate_span(SRC, "eccentric.center").is_none());
+    }
+}
