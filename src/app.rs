@@ -75,6 +75,14 @@ pub fn run() -> Result<ExitCode, AppError> {
                 print!("{}", summary_table(&summaries, settings.options.threshold));
             }
         }
+        Command::Check { spec, json } => {
+            let loaded = Loaded::read(&spec)?;
+            return crate::check::run(&loaded, json);
+        }
+        Command::Report { spec, phase, output, png } => {
+            let loaded = Loaded::read(&spec)?;
+            return crate::report::run(&loaded, phase.as_deref(), &output, png.as_deref());
+        }
         Command::Demo { output } => {
             let loaded = Loaded::parse(
                 Path::new("profiles/opening-duration.toml (embedded)"),
@@ -106,7 +114,7 @@ pub fn run() -> Result<ExitCode, AppError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn commit(out: Outputs) -> Result<usize, AppError> {
+pub(crate) fn commit(out: Outputs) -> Result<usize, AppError> {
     out.commit().map(|v| v.len()).map_err(|(p, e)| {
         AppError(format!(
             "{}: cannot write: {e} (nothing was written)",
@@ -115,7 +123,7 @@ fn commit(out: Outputs) -> Result<usize, AppError> {
     })
 }
 
-fn synthesize(loaded: &Loaded) -> Result<Design, AppError> {
+pub(crate) fn synthesize(loaded: &Loaded) -> Result<Design, AppError> {
     let input = loaded.design_input()?;
     Design::synthesize(&input).map_err(|e| AppError::from(loaded.synthesis_error(&e)))
 }
@@ -288,7 +296,7 @@ fn summary_json(s: &[Summary]) -> String {
     to_json(&json!({ "phases": phases })).unwrap_or_default()
 }
 
-fn summary_table(s: &[Summary], threshold: f64) -> String {
+pub(crate) fn summary_table(s: &[Summary], threshold: f64) -> String {
     let mut out = format!(
         "{:>9} {:>12} {:>16} {:>14} {:>14} {:>14}\n",
         "phase°",

@@ -47,6 +47,30 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Check every limit of the spec (curvature, accelerations, pressure angles, unwanted lift,
+    /// continuity) over the phase range; exit 0 when all hold, 1 otherwise.
+    Check {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// Print the table as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write a self-contained HTML report: layout drawing, contours with curvature combs, lift
+    /// families, Figure-13 plots, check table.
+    Report {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// Phases in degrees (as for `simulate`); default: the spec's usable range.
+        #[arg(long, allow_hyphen_values = true)]
+        phase: Option<String>,
+        /// The HTML file to write.
+        #[arg(short, long, default_value = "out/report.html")]
+        output: PathBuf,
+        /// Also write the plots as PNG into this directory.
+        #[arg(long)]
+        png: Option<PathBuf>,
+    },
     /// Run the whole pipeline on the embedded reference design and write every output.
     Demo {
         /// Output directory.

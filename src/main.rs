@@ -3,6 +3,8 @@
 
 mod app;
 mod args;
+mod check;
+mod report;
 mod spec;
 
 use std::process::ExitCode;

@@ -43,6 +43,8 @@ pub struct Spec {
     pub simulation: SimulationSpec,
     #[serde(default)]
     pub export: ExportSpec,
+    #[serde(default)]
+    pub limits: crate::check::LimitsSpec,
 }
 
 #[derive(Debug, Deserialize, Default)]
