@@ -63,7 +63,7 @@ pub fn run() -> Result<ExitCode, AppError> {
             let mut out = Outputs::new();
             for r in &runs {
                 out.add(
-                    output.join(phase_file_name(r.phase.to_degrees())),
+                    output.join(phase_file_name(r.summary.phase_deg)),
                     run_table(r).to_csv(),
                 );
             }
@@ -79,7 +79,12 @@ pub fn run() -> Result<ExitCode, AppError> {
             let loaded = Loaded::read(&spec)?;
             return crate::check::run(&loaded, json);
         }
-        Command::Report { spec, phase, output, png } => {
+        Command::Report {
+            spec,
+            phase,
+            output,
+            png,
+        } => {
             let loaded = Loaded::read(&spec)?;
             return crate::report::run(&loaded, phase.as_deref(), &output, png.as_deref());
         }
@@ -97,7 +102,7 @@ pub fn run() -> Result<ExitCode, AppError> {
             out.add(output.join("design.toml"), REFERENCE_SPEC);
             for r in &runs {
                 out.add(
-                    output.join(phase_file_name(r.phase.to_degrees())),
+                    output.join(phase_file_name(r.summary.phase_deg)),
                     run_table(r).to_csv(),
                 );
             }
@@ -123,7 +128,8 @@ pub(crate) fn commit(out: Outputs) -> Result<usize, AppError> {
     })
 }
 
-pub(crate) fn synthesize(loaded: &Loaded) -> Result<Design, AppError> {
+/// Synthesises the design a spec describes; errors are located in the spec.
+pub fn synthesize(loaded: &Loaded) -> Result<Design, AppError> {
     let input = loaded.design_input()?;
     Design::synthesize(&input).map_err(|e| AppError::from(loaded.synthesis_error(&e)))
 }
@@ -160,8 +166,8 @@ fn report_synthesis(design: &Design) {
 
 /// Resolved simulation settings.
 pub struct SimSettings {
-    /// Phases, radians.
-    pub phases: Vec<f64>,
+    /// Phases, degrees, as the user wrote them (summaries and file names keep them exact).
+    pub phases_deg: Vec<f64>,
     /// Run options.
     pub options: RunOptions,
 }
@@ -200,7 +206,7 @@ impl SimSettings {
             },
         };
         Ok(SimSettings {
-            phases: phases_deg.iter().map(|p| p.to_radians()).collect(),
+            phases_deg,
             options: RunOptions {
                 step: step.to_radians(),
                 threshold,
@@ -247,9 +253,14 @@ fn simulate(
         ..settings.options
     };
     settings
-        .phases
+        .phases_deg
         .iter()
-        .map(|&p| Run::simulate(mech, p, &options).map_err(|e| AppError(e.to_string())))
+        .map(|&p| {
+            let mut run = Run::simulate(mech, p.to_radians(), &options)
+                .map_err(|e| AppError(e.to_string()))?;
+            run.summary.phase_deg = p;
+            Ok(run)
+        })
         .collect()
 }
 

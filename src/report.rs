@@ -6,6 +6,11 @@ use std::path::Path;
 use std::process::ExitCode;
 
 /// Writes the report.
-pub fn run(_loaded: &Loaded, _phase: Option<&str>, _output: &Path, _png: Option<&Path>) -> Result<ExitCode, AppError> {
+pub fn run(
+    _loaded: &Loaded,
+    _phase: Option<&str>,
+    _output: &Path,
+    _png: Option<&Path>,
+) -> Result<ExitCode, AppError> {
     Err(AppError("hvvt report is not implemented yet".into()))
 }

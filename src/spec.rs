@@ -3,6 +3,9 @@
 //!
 //! `docs/spec.md` documents every field with its unit.
 
+// Field by field, with units, in docs/spec.md; the raw structs mirror it one to one.
+#![allow(missing_docs)]
+
 use hvvt_geometry::{Point, Vec2};
 use hvvt_synthesis::law::Law;
 use hvvt_synthesis::lift::{LiftCurve, Segment};
@@ -25,6 +28,7 @@ impl std::fmt::Display for SpecError {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// The whole spec as written.
 pub struct Spec {
     #[serde(default)]
     pub design: DesignMeta,

@@ -834,3 +834,227 @@ impl Writer {
         }
     }
 }
+
+/// A minimal group-code reader for the tests: independent of the writer, it knows only the
+/// DXF pair syntax and reads back the ENTITIES section.
+#[cfg(test)]
+pub(crate) mod read {
+    /// One entity: its type and its group pairs.
+    #[derive(Debug, Clone)]
+    pub struct Ent {
+        pub kind: String,
+        pub pairs: Vec<(i32, String)>,
+    }
+
+    impl Ent {
+        pub fn get(&self, code: i32) -> Option<&str> {
+            self.pairs
+                .iter()
+                .find(|(c, _)| *c == code)
+                .map(|(_, v)| v.as_str())
+        }
+        pub fn f(&self, code: i32) -> f64 {
+            self.get(code)
+                .and_then(|v| v.trim().parse().ok())
+                .unwrap_or(f64::NAN)
+        }
+        pub fn layer(&self) -> &str {
+            self.get(8).unwrap_or("")
+        }
+        /// Start and end of a LINE or ARC (ARC counter-clockwise from 50 to 51).
+        pub fn ends(&self) -> ((f64, f64), (f64, f64)) {
+            match self.kind.as_str() {
+                "LINE" => ((self.f(10), self.f(20)), (self.f(11), self.f(21))),
+                _ => {
+                    let (cx, cy, r) = (self.f(10), self.f(20), self.f(40));
+                    let (a0, a1) = (self.f(50).to_radians(), self.f(51).to_radians());
+                    (
+                        (cx + r * a0.cos(), cy + r * a0.sin()),
+                        (cx + r * a1.cos(), cy + r * a1.sin()),
+                    )
+                }
+            }
+        }
+    }
+
+    /// All group pairs of a file.
+    pub fn pairs(text: &str) -> Vec<(i32, String)> {
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines.len() % 2 == 0, "odd number of lines");
+        lines
+            .chunks(2)
+            .map(|c| {
+                (
+                    c[0].trim().parse::<i32>().expect("group code"),
+                    c[1].to_string(),
+                )
+            })
+            .collect()
+    }
+
+    /// The header variables `(name, first value)`.
+    pub fn header(text: &str) -> Vec<(String, String)> {
+        let p = pairs(text);
+        let mut out = Vec::new();
+        for i in 0..p.len() {
+            if p[i].0 == 9 && i + 1 < p.len() {
+                out.push((p[i].1.clone(), p[i + 1].1.trim().to_string()));
+            }
+        }
+        out
+    }
+
+    /// The entities of the ENTITIES section.
+    pub fn entities(text: &str) -> Vec<Ent> {
+        let p = pairs(text);
+        let start = p
+            .windows(2)
+            .position(|w| w[0] == (0, "SECTION".into()) && w[1] == (2, "ENTITIES".into()))
+            .expect("ENTITIES section");
+        let mut out: Vec<Ent> = Vec::new();
+        for (c, v) in &p[start + 2..] {
+            if *c == 0 {
+                if v == "ENDSEC" {
+                    break;
+                }
+                out.push(Ent {
+                    kind: v.clone(),
+                    pairs: Vec::new(),
+                });
+            } else if let Some(e) = out.last_mut() {
+                e.pairs.push((*c, v.clone()));
+            }
+        }
+        assert!(p.last().map(|x| x.1.as_str()) == Some("EOF"), "no EOF");
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Drawing {
+        let mut d = Drawing::new();
+        d.add_layer("CUT", 1);
+        d.add_layer("NOTES", 7);
+        let a = Point::new(10.0, 0.0);
+        let b = Point::new(0.0, 10.0);
+        let path = ArcPath {
+            segments: vec![
+                Segment::Arc {
+                    center: Point::ORIGIN,
+                    radius: 10.0,
+                    start: a,
+                    end: b,
+                    ccw: true,
+                },
+                Segment::Line {
+                    start: b,
+                    end: Point::ORIGIN,
+                },
+                Segment::Line {
+                    start: Point::ORIGIN,
+                    end: a,
+                },
+            ],
+            closed: true,
+            max_deviation: 0.0,
+        };
+        d.push(Entity::Path {
+            layer: "CUT".into(),
+            path,
+        });
+        d.push(Entity::Circle {
+            layer: "CUT".into(),
+            center: Point::new(3.0, 3.0),
+            radius: 1.0,
+        });
+        d.push(Entity::Text {
+            layer: "NOTES".into(),
+            at: Point::new(0.0, -5.0),
+            height: 2.5,
+            text: "UNITS: mm – 0.5 µm".into(),
+        });
+        d
+    }
+
+    #[test]
+    fn numbers_round_trip_without_exponent() {
+        for x in [0.1, 1e-9, 123456.789, -2.5e-7, 1.0 / 3.0, 1e7] {
+            let s = fmt_num(x);
+            assert!(!s.contains('e') && !s.contains('E'), "{s}");
+            assert_eq!(s.parse::<f64>().ok(), Some(x));
+        }
+        assert_eq!(fmt_num(1e-15), "0.0");
+        assert_eq!(fmt_num(-0.0), "0.0");
+    }
+
+    #[test]
+    fn r12_has_no_handles_or_subclass_markers() {
+        let text = sample().to_dxf(DxfVersion::R12);
+        let p = read::pairs(&text);
+        assert!(p
+            .iter()
+            .all(|(c, _)| *c != 100 && *c != 5 && *c != 330 && *c != 105));
+        let h = read::header(&text);
+        assert!(h.contains(&("$ACADVER".into(), "AC1009".into())));
+        let ents = read::entities(&text);
+        let kinds: Vec<&str> = ents.iter().map(|e| e.kind.as_str()).collect();
+        assert_eq!(kinds, ["ARC", "LINE", "LINE", "CIRCLE", "TEXT"]);
+        let ((sx, sy), (ex, ey)) = ents[0].ends();
+        assert!((sx - 10.0).abs() < 1e-12 && sy.abs() < 1e-12);
+        assert!(ex.abs() < 1e-12 && (ey - 10.0).abs() < 1e-12);
+        assert_eq!(ents[4].get(1), Some("UNITS: mm ? 0.5 ?m"));
+    }
+
+    #[test]
+    fn r2000_declares_mm_and_has_handles() {
+        let text = sample().to_dxf(DxfVersion::R2000);
+        let h = read::header(&text);
+        assert!(h.contains(&("$ACADVER".into(), "AC1015".into())));
+        assert!(h.contains(&("$INSUNITS".into(), "4".into())));
+        assert!(h.contains(&("$MEASUREMENT".into(), "1".into())));
+        let ents = read::entities(&text);
+        let mut handles: Vec<&str> = ents.iter().filter_map(|e| e.get(5)).collect();
+        assert_eq!(handles.len(), ents.len());
+        handles.sort();
+        handles.dedup();
+        assert_eq!(handles.len(), ents.len());
+        let poly = sample().to_dxf_with(DxfOptions {
+            version: DxfVersion::R2000,
+            polylines: true,
+        });
+        let ents = read::entities(&poly);
+        assert_eq!(ents[0].kind, "LWPOLYLINE");
+        assert_eq!(ents[0].get(90), Some("3"));
+        // Quarter circle: bulge tan(π/8).
+        assert!((ents[0].f(42) - (std::f64::consts::PI / 8.0).tan()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn clockwise_arcs_are_written_counter_clockwise() {
+        let mut d = Drawing::new();
+        d.add_layer("CUT", 1);
+        d.push(Entity::Segment {
+            layer: "CUT".into(),
+            segment: Segment::Arc {
+                center: Point::ORIGIN,
+                radius: 2.0,
+                start: Point::new(0.0, 2.0),
+                end: Point::new(2.0, 0.0),
+                ccw: false,
+            },
+        });
+        let ents = read::entities(&d.to_dxf(DxfVersion::R12));
+        assert_eq!(ents[0].f(50), 0.0);
+        assert_eq!(ents[0].f(51), 90.0);
+    }
+
+    #[test]
+    fn validate_catches_undeclared_layers() {
+        let mut d = sample();
+        d.push(Entity::line("NOPE", Point::ORIGIN, Point::new(1.0, 0.0)));
+        assert!(matches!(d.validate(), Err(ExportError::InvalidDrawing(_))));
+    }
+}

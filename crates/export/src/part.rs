@@ -504,3 +504,404 @@ pub fn lever(
     d.validate()?;
     Ok(d)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dxf::{read, DxfOptions, DxfVersion};
+    use hvvt_geometry::arcfit::{fit_arcs_with_breaks, fit_closed};
+    use hvvt_geometry::{ParamCurve, PolarCurve};
+    use std::f64::consts::TAU;
+    use std::path::{Path, PathBuf};
+    use std::process::Command;
+
+    const TOL: f64 = 0.0005;
+
+    /// 3-4-5 polynomial rise 0 → 1 on u ∈ [0, 1].
+    fn s345(u: f64) -> f64 {
+        let u = u.clamp(0.0, 1.0);
+        u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+    }
+
+    /// Test cam: base radius 20 mm, 8 mm lift rising over 0–75°, falling over 75–150°.
+    fn test_cam() -> PolarCurve {
+        let n = 1440;
+        let rise = 75f64.to_radians();
+        let ang: Vec<f64> = (0..n).map(|i| i as f64 * TAU / n as f64).collect();
+        let r: Vec<f64> = ang
+            .iter()
+            .map(|&p| {
+                let lift = if p <= rise {
+                    s345(p / rise)
+                } else {
+                    s345((2.0 * rise - p) / rise)
+                };
+                20.0 + 8.0 * lift
+            })
+            .collect();
+        PolarCurve::new(&ang, &r).expect("cam")
+    }
+
+    fn notes(part: &str) -> PartNotes {
+        PartNotes {
+            part: part.to_string(),
+            design_id: "test-0001".to_string(),
+            fit_tolerance_mm: TOL,
+            rotation: Some(Rotation::Ccw),
+            extra: vec![],
+        }
+    }
+
+    fn tmp() -> tempfile::TempDir {
+        tempfile::tempdir().expect("temp dir")
+    }
+
+    /// Runs the acceptance gate; `None` (with a note) when the venv or the gate is missing.
+    fn gate(file: &Path, args: &[String]) -> Option<(bool, String)> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let py = std::env::var_os("HVVT_PYTHON")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| root.join(".venv/bin/python"));
+        let script = std::env::var_os("HVVT_DXF_GATE")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| root.join("../shared/tools/check_dxf.py"));
+        if !py.exists() || !script.exists() {
+            println!(
+                "note: skipping the DXF gate ({} or {} missing)",
+                py.display(),
+                script.display()
+            );
+            return None;
+        }
+        let out = Command::new(&py)
+            .arg(&script)
+            .arg(file)
+            .args(args)
+            .output()
+            .expect("run gate");
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        Some((out.status.success(), text))
+    }
+
+    fn write_points_csv(dir: &Path, pts: &[Point]) -> PathBuf {
+        let mut s = String::from("x,y\n");
+        for p in pts {
+            s.push_str(&format!("{},{}\n", p.x, p.y));
+        }
+        let path = dir.join("points.csv");
+        std::fs::write(&path, s).expect("csv");
+        path
+    }
+
+    /// Re-reads the entities of `layer` and checks them one by one against `path`: kind,
+    /// centre, radius and end points recomputed from the angles within 1e-9 mm.
+    fn check_layer_against(text: &str, layer: &str, path: &ArcPath) {
+        let ents: Vec<read::Ent> = read::entities(text)
+            .into_iter()
+            .filter(|e| e.layer() == layer)
+            .collect();
+        assert_eq!(ents.len(), path.segments.len(), "{layer}: entity count");
+        for (e, s) in ents.iter().zip(&path.segments) {
+            let (a, b) = e.ends();
+            let (p, q) = match *s {
+                Segment::Line { start, end } => {
+                    assert_eq!(e.kind, "LINE");
+                    (start, end)
+                }
+                Segment::Arc {
+                    center,
+                    radius,
+                    start,
+                    end,
+                    ccw,
+                } => {
+                    assert_eq!(e.kind, "ARC");
+                    assert!((e.f(10) - center.x).abs() <= 1e-12);
+                    assert!((e.f(20) - center.y).abs() <= 1e-12);
+                    assert_eq!(e.f(40), radius);
+                    if ccw {
+                        (start, end)
+                    } else {
+                        (end, start)
+                    }
+                }
+            };
+            let tol = 1e-9 * (1.0 + e.f(40).max(0.0) * 1e-3);
+            assert!(
+                Point::new(a.0, a.1).distance(p) < tol,
+                "{layer}: start {a:?} vs {p:?}"
+            );
+            assert!(
+                Point::new(b.0, b.1).distance(q) < tol,
+                "{layer}: end {b:?} vs {q:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn cam_disc_passes_reader_and_gate() {
+        let cam = test_cam();
+        let contour = fit_closed(&cam, TOL).expect("fit");
+        println!(
+            "test cam at {TOL} mm: {} arcs, {} lines, max deviation {:.4e} mm",
+            contour.arc_count(),
+            contour.line_count(),
+            contour.max_deviation
+        );
+        let datum = 0.5;
+        let d = cam_disc(
+            &contour,
+            17.0,
+            Keyway::Din6885,
+            datum,
+            0.0,
+            &notes("cam disc"),
+        )
+        .expect("drawing");
+        let dir = tmp();
+        let (t0, t1) = cam.domain();
+        let n = 12_000;
+        let pts: Vec<Point> = (0..n)
+            .map(|i| cam.eval(t0 + (t1 - t0) * i as f64 / n as f64))
+            .collect();
+        let csv = write_points_csv(dir.path(), &pts);
+        for (name, opts) in [
+            ("cam_r12.dxf", DxfOptions::default()),
+            (
+                "cam_r2000.dxf",
+                DxfOptions {
+                    version: DxfVersion::R2000,
+                    polylines: false,
+                },
+            ),
+            (
+                "cam_r2000_poly.dxf",
+                DxfOptions {
+                    version: DxfVersion::R2000,
+                    polylines: true,
+                },
+            ),
+        ] {
+            let file = dir.path().join(name);
+            d.write_dxf(&file, opts).expect("write");
+            let text = std::fs::read_to_string(&file).expect("read");
+            if !opts.polylines {
+                check_layer_against(&text, LAYER_CONTOUR, &contour);
+                let bore = d
+                    .on_layer(LAYER_BORE)
+                    .find_map(|e| match e {
+                        Entity::Path { path, .. } => Some(path.clone()),
+                        _ => None,
+                    })
+                    .expect("bore");
+                check_layer_against(&text, LAYER_BORE, &bore);
+                assert_eq!(bore.segments.len(), 4);
+                assert!(bore.signed_area() < 0.0);
+            }
+            let args: Vec<String> = [
+                "--smooth",
+                LAYER_CONTOUR,
+                "--closed",
+                LAYER_BORE,
+                "--against",
+                &format!("{LAYER_CONTOUR}:{}", csv.display()),
+                "--tol",
+                "0.001",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+            if let Some((ok, out)) = gate(&file, &args) {
+                println!("{name}: {}", out.trim());
+                assert!(ok, "gate failed on {name}:\n{out}");
+            }
+        }
+        let svg = crate::svg::to_svg(&d);
+        assert!(svg.contains("<g id=\"CONTOUR\"") && svg.contains("</svg>"));
+        std::fs::write(dir.path().join("cam.svg"), svg).expect("svg");
+    }
+
+    #[test]
+    fn lever_passes_reader_and_gate() {
+        // Working curve: a zero-lift circular arc of radius 30 about (0, 0) from -20° to 20°,
+        // then a smooth lift flank (an exact curve continuing tangentially).
+        struct Flank;
+        impl ParamCurve for Flank {
+            fn domain(&self) -> (f64, f64) {
+                (-0.35, 1.2)
+            }
+            // Radius 30 up to t = 0.35, then growing smoothly: r(t) = 30 + 4·(t − 0.35)³.
+            fn eval(&self, t: f64) -> Point {
+                let r = 30.0 + 4.0 * (t - 0.35).max(0.0).powi(3);
+                (Vec2::from_angle(t) * r).to_point()
+            }
+            fn deriv(&self, t: f64) -> Vec2 {
+                let u = (t - 0.35).max(0.0);
+                let (r, r1) = (30.0 + 4.0 * u.powi(3), 12.0 * u * u);
+                let e = Vec2::from_angle(t);
+                e * r1 + e.perp() * r
+            }
+            fn deriv2(&self, t: f64) -> Vec2 {
+                let u = (t - 0.35).max(0.0);
+                let (r, r1, r2) = (30.0 + 4.0 * u.powi(3), 12.0 * u * u, 24.0 * u);
+                let e = Vec2::from_angle(t);
+                e * (r2 - r) + e.perp() * (2.0 * r1)
+            }
+        }
+        let c = Flank;
+        let (t0, t1) = c.domain();
+        let path = fit_arcs_with_breaks(&c, t0, t1, &[0.35], false, TOL).expect("fit");
+        println!(
+            "test lever at {TOL} mm: {} arcs, {} lines, max deviation {:.4e} mm",
+            path.arc_count(),
+            path.line_count(),
+            path.max_deviation
+        );
+        // The zero-lift arc comes out as one arc of radius 30 (within the fit).
+        assert!(path.segments.iter().any(|s| matches!(*s,
+            Segment::Arc { radius, .. } if (radius - 30.0).abs() < 1e-9)));
+        let bores = [(Point::new(-10.0, 5.0), 8.0), (Point::new(5.0, -12.0), 6.0)];
+        let d = lever(&path, &bores, Point::new(-5.0, -5.0), &notes("lever")).expect("lever");
+        let dir = tmp();
+        let n = 6000;
+        let pts: Vec<Point> = (0..=n)
+            .map(|i| c.eval(t0 + (t1 - t0) * i as f64 / n as f64))
+            .collect();
+        let csv = write_points_csv(dir.path(), &pts);
+        for version in [DxfVersion::R12, DxfVersion::R2000] {
+            let file = dir.path().join(format!("lever_{version:?}.dxf"));
+            d.write_dxf(
+                &file,
+                DxfOptions {
+                    version,
+                    polylines: false,
+                },
+            )
+            .expect("write");
+            let text = std::fs::read_to_string(&file).expect("read");
+            check_layer_against(&text, LAYER_WORKING, &path);
+            let circles = read::entities(&text)
+                .into_iter()
+                .filter(|e| e.kind == "CIRCLE" && e.layer() == LAYER_AXLES)
+                .count();
+            assert_eq!(circles, 2);
+            let args = [
+                "--path".to_string(),
+                LAYER_WORKING.to_string(),
+                "--against".to_string(),
+                format!("{LAYER_WORKING}:{}", csv.display()),
+                "--tol".to_string(),
+                "0.001".to_string(),
+            ];
+            if let Some((ok, out)) = gate(&file, &args) {
+                println!("lever {version:?}: {}", out.trim());
+                assert!(ok, "gate failed:\n{out}");
+            }
+        }
+        std::fs::write(dir.path().join("lever.svg"), crate::svg::to_svg(&d)).expect("svg");
+    }
+
+    #[test]
+    fn bad_bores_and_keyways_are_rejected() {
+        let contour = fit_closed(&test_cam(), 0.002).expect("fit");
+        let n = notes("cam disc");
+        // Base radius 20: a 38 mm bore leaves 1 mm of wall.
+        let e = cam_disc(
+            &contour,
+            38.0,
+            Keyway::Custom {
+                width_mm: 8.0,
+                depth_mm: 3.3,
+            },
+            0.0,
+            0.0,
+            &n,
+        )
+        .expect_err("too large");
+        assert!(matches!(e, ExportError::BoreTooLarge { .. }), "{e}");
+        assert!(e.to_string().contains("too large"));
+        // A deep keyway reaching through the base circle.
+        let e = cam_disc(
+            &contour,
+            17.0,
+            Keyway::Custom {
+                width_mm: 5.0,
+                depth_mm: 12.0,
+            },
+            3.5,
+            0.0,
+            &n,
+        )
+        .expect_err("cuts");
+        assert!(
+            matches!(e, ExportError::KeywayCutsContour { wall, .. } if wall == 0.0),
+            "{e}"
+        );
+        // Within 2 mm of the contour but not through it.
+        let e = cam_disc(
+            &contour,
+            17.0,
+            Keyway::Custom {
+                width_mm: 5.0,
+                depth_mm: 10.5,
+            },
+            3.5,
+            0.0,
+            &n,
+        )
+        .expect_err("thin wall");
+        assert!(
+            matches!(e, ExportError::KeywayCutsContour { wall, .. } if wall > 0.0 && wall < 2.0),
+            "{e}"
+        );
+        // Outside the DIN table.
+        let e = cam_disc(&contour, 32.0, Keyway::Din6885, 0.0, 0.0, &n).expect_err("table");
+        assert!(matches!(e, ExportError::KeywayNotInTable { .. }), "{e}");
+        // Open contour.
+        let mut open = contour.clone();
+        open.closed = false;
+        assert!(cam_disc(&open, 17.0, Keyway::Din6885, 0.0, 0.0, &n).is_err());
+    }
+
+    #[test]
+    fn bad_lever_input_is_rejected() {
+        let path = fit_closed(&test_cam(), 0.002).expect("fit");
+        let n = notes("lever");
+        assert!(lever(&path, &[(Point::ORIGIN, 0.0)], Point::ORIGIN, &n).is_err());
+        assert!(lever(&path, &[], Point::new(f64::NAN, 0.0), &n).is_err());
+        let mut kinked = path.clone();
+        kinked.segments.truncate(3);
+        kinked.segments[2] = Segment::Line {
+            start: kinked.segments[2].start(),
+            end: Point::new(100.0, 100.0),
+        };
+        kinked.closed = false;
+        assert!(lever(&kinked, &[], Point::ORIGIN, &n).is_err());
+    }
+
+    #[test]
+    fn din_table() {
+        assert_eq!(din6885_hub_keyway(17.0).ok(), Some((5.0, 2.3)));
+        assert_eq!(din6885_hub_keyway(20.0).ok(), Some((6.0, 2.8)));
+        assert_eq!(din6885_hub_keyway(22.0).ok(), Some((6.0, 2.8)));
+        assert_eq!(din6885_hub_keyway(25.0).ok(), Some((8.0, 3.3)));
+        assert!(din6885_hub_keyway(30.5).is_err());
+        assert!(din6885_hub_keyway(10.0).is_err());
+    }
+
+    #[test]
+    fn clockwise_contour_is_written_counter_clockwise() {
+        let contour = fit_closed(&test_cam(), 0.002).expect("fit").reversed();
+        assert!(contour.signed_area() < 0.0);
+        let d = cam_disc(&contour, 17.0, Keyway::Din6885, 0.0, 1.0, &notes("cam")).expect("d");
+        let written = d
+            .on_layer(LAYER_CONTOUR)
+            .find_map(|e| match e {
+                Entity::Path { path, .. } => Some(path.signed_area()),
+                _ => None,
+            })
+            .expect("contour");
+        assert!(written > 0.0);
+    }
+}

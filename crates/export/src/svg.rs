@@ -43,7 +43,11 @@ fn seg_d(d: &mut String, s: &Segment, move_to: bool) {
             // In the unflipped model frame a positive sweep is counter-clockwise, SVG's
             // "positive angle" direction; the group's y flip then shows it correctly.
             let pos = u8::from(sweep > 0.0);
-            let _ = write!(d, "A {radius} {radius} 0 {large} {pos} {} {} ", end.x, end.y);
+            let _ = write!(
+                d,
+                "A {radius} {radius} 0 {large} {pos} {} {} ",
+                end.x, end.y
+            );
         }
     }
 }

@@ -621,6 +621,80 @@ pub fn fit_arcs<C: ParamCurve + ?Sized>(
     closed: bool,
     tolerance: f64,
 ) -> Result<ArcPath, GeometryError> {
+    let (first, last) = end_knots(curve, t0, t1, closed, tolerance)?;
+    fit_with_breaks(curve, first, last, &[], closed, tolerance)
+}
+
+/// Fits the curve on `[t0, t1]` like [`fit_arcs`], with knots forced at the parameters
+/// `breaks` (those inside `(t0, t1)`; sorted here). Use a break where the curve's curvature
+/// jumps — for example where a circular arc of the curve ends and a flank begins: the
+/// circular part then comes out as a single arc (when it sweeps at most π).
+///
+/// # Tolerance
+///
+/// As [`fit_arcs`].
+///
+/// # Errors
+///
+/// As [`fit_arcs`]; also a non-finite break.
+pub fn fit_arcs_with_breaks<C: ParamCurve + ?Sized>(
+    curve: &C,
+    t0: f64,
+    t1: f64,
+    breaks: &[f64],
+    closed: bool,
+    tolerance: f64,
+) -> Result<ArcPath, GeometryError> {
+    if breaks.iter().any(|b| !b.is_finite()) {
+        return Err(GeometryError::InvalidArgument(
+            "arc fit: a break is not finite",
+        ));
+    }
+    let (first, last) = end_knots(curve, t0, t1, closed, tolerance)?;
+    fit_with_breaks(curve, first, last, breaks, closed, tolerance)
+}
+
+fn fit_with_breaks<C: ParamCurve + ?Sized>(
+    curve: &C,
+    first: Knot,
+    last: Knot,
+    breaks: &[f64],
+    closed: bool,
+    tolerance: f64,
+) -> Result<ArcPath, GeometryError> {
+    let mut inner: Vec<f64> = breaks
+        .iter()
+        .copied()
+        .filter(|&b| b > first.t && b < last.t)
+        .collect();
+    inner.sort_by(f64::total_cmp);
+    inner.dedup();
+    let mut pieces: Vec<Piece> = Vec::new();
+    let mut a = first;
+    for b in inner {
+        let k = knot(curve, b)?;
+        fit_span(curve, a, k, tolerance, &mut pieces)?;
+        a = k;
+    }
+    fit_span(curve, a, last, tolerance, &mut pieces)?;
+    let pieces = merge(curve, pieces, tolerance);
+    let max_deviation = pieces.iter().map(|p| p.dev).fold(0.0, f64::max);
+    Ok(ArcPath {
+        segments: pieces.into_iter().map(Piece::to_segment).collect(),
+        closed,
+        max_deviation,
+    })
+}
+
+/// Checks the arguments of a fit and returns its end knots (for a closed fit the last knot is
+/// the first one at parameter `t1`, so the path closes bitwise).
+fn end_knots<C: ParamCurve + ?Sized>(
+    curve: &C,
+    t0: f64,
+    t1: f64,
+    closed: bool,
+    tolerance: f64,
+) -> Result<(Knot, Knot), GeometryError> {
     if !(tolerance > 0.0) || !tolerance.is_finite() {
         return Err(GeometryError::InvalidArgument(
             "arc fit: tolerance must be finite and positive",
@@ -643,9 +717,20 @@ pub fn fit_arcs<C: ParamCurve + ?Sized>(
     } else {
         knot(curve, t1)?
     };
+    Ok((first, last))
+}
+
+/// The greedy longest-span march from knot `first` to knot `last`.
+fn fit_span<C: ParamCurve + ?Sized>(
+    curve: &C,
+    first: Knot,
+    last: Knot,
+    tolerance: f64,
+    pieces: &mut Vec<Piece>,
+) -> Result<(), GeometryError> {
+    let (t0, t1) = (first.t, last.t);
     let span = t1 - t0;
     let min_span = span * 1e-9;
-    let mut pieces: Vec<Piece> = Vec::new();
     let mut a = first;
     let mut h = span / 8.0;
     let at = |t: f64| -> Result<Knot, GeometryError> {
@@ -727,13 +812,7 @@ pub fn fit_arcs<C: ParamCurve + ?Sized>(
         pieces.extend_from_slice(&f);
         a = b;
     }
-    let pieces = merge(curve, pieces, tolerance);
-    let max_deviation = pieces.iter().map(|p| p.dev).fold(0.0, f64::max);
-    Ok(ArcPath {
-        segments: pieces.into_iter().map(Piece::to_segment).collect(),
-        closed,
-        max_deviation,
-    })
+    Ok(())
 }
 
 /// Fits a closed curve over its whole domain: `fit_arcs(curve, t0, t1, true, tolerance)`.

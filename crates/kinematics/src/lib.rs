@@ -10,6 +10,7 @@
 //! Architecture invariant: no file formats and no I/O; everything comes in as synthesised
 //! geometry from `hvvt-synthesis`.
 
+pub mod analysis;
 mod error;
 mod run;
 
