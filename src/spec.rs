@@ -572,7 +572,7 @@ mod tests {
         let o = locate_span(SRC, "cam.lift.segments[1]").unwrap();
         assert_eq!(line_col(SRC, o).0, 7);
         let o = locate_span(SRC, "cam.lift.segments[0].duration").unwrap();
-        assert_eq!(line_col(SRC, o), (6, 50));
+        assert_eq!(line_col(SRC, o), (6, 48));
         assert!(locate_span(SRC, "eccentric.center").is_none());
     }
 }

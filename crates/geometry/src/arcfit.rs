@@ -8,7 +8,8 @@
 //! (`|Q0 − P0| = |P1 − Q1|` for the control points `Q0 = P0 + d·T0`, `Q1 = P1 − d·T1`,
 //! `J = (Q0 + Q1)/2`). Adjacent arcs that lie on one circle (for example on a circular part
 //! of the curve) and collinear lines are merged afterwards, so a circular arc of the curve
-//! comes out as one arc.
+//! comes out as one arc. [`fit_arcs_with_breaks`] forces knots where the curvature jumps (the
+//! end of a circular part), so that the circular part is not shared with a span of the flank.
 //!
 //! # Tolerance
 //!
@@ -137,16 +138,12 @@ impl Segment {
     pub fn tangent_at(&self, s: f64) -> Vec2 {
         match *self {
             Segment::Line { start, end } => (end - start).normalize(),
-            Segment::Arc { ccw, .. } => {
-                let c = match *self {
-                    Segment::Arc { center, .. } => center,
-                    Segment::Line { .. } => Point::ORIGIN,
-                };
-                let radial = (self.point_at(s) - c).normalize();
+            Segment::Arc { center, ccw, .. } => {
+                let t = (self.point_at(s) - center).normalize().perp();
                 if ccw {
-                    radial.perp()
+                    t
                 } else {
-                    -radial.perp()
+                    -t
                 }
             }
         }
@@ -388,6 +385,11 @@ impl ArcPath {
     }
 }
 
+/// Whether `x` is finite and positive (false for NaN).
+fn positive(x: f64) -> bool {
+    x.is_finite() && x > 0.0
+}
+
 /// A piece of the fit: a circle arc (or line, `k == 0`) from `s` with unit tangent `t` and
 /// signed curvature `k` to `e`, standing for the curve on `[ta, tb]`.
 #[derive(Clone, Copy, Debug)]
@@ -438,7 +440,7 @@ impl Piece {
 fn arc_through(s: Point, t: Vec2, e: Point, ta: f64, tb: f64) -> Option<Piece> {
     let u = e - s;
     let uu = u.length_squared();
-    if !(uu > 0.0) || !uu.is_finite() {
+    if !positive(uu) {
         return None;
     }
     let mut p = Piece {
@@ -540,18 +542,18 @@ struct Knot {
 fn biarc<C: ParamCurve + ?Sized>(curve: &C, a: &Knot, b: &Knot) -> Option<[Piece; 2]> {
     let v = b.p - a.p;
     let vv = v.length_squared();
-    if !(vv > 0.0) {
+    if !positive(vv) {
         return None;
     }
     let tsum = a.tan + b.tan;
     let vt = v.dot(tsum);
     let aa = 2.0 * (1.0 - a.tan.dot(b.tan));
     let den = vt + (vt * vt + aa * vv).max(0.0).sqrt();
-    if !(den > 0.0) {
+    if !positive(den) {
         return None;
     }
     let d = vv / den;
-    if !(d.is_finite() && d > 0.0) {
+    if !positive(d) {
         return None;
     }
     let q0 = a.p + a.tan * d;
@@ -581,7 +583,7 @@ fn knot<C: ParamCurve + ?Sized>(curve: &C, t: f64) -> Result<Knot, GeometryError
     let p = curve.eval(t);
     let d = curve.deriv(t);
     let len = d.length();
-    if !(len > 0.0) || !len.is_finite() || !p.is_finite() {
+    if !positive(len) || !p.is_finite() {
         return Err(GeometryError::InvalidArgument(
             "arc fit: the curve is singular or not finite at a knot",
         ));
@@ -695,12 +697,12 @@ fn end_knots<C: ParamCurve + ?Sized>(
     closed: bool,
     tolerance: f64,
 ) -> Result<(Knot, Knot), GeometryError> {
-    if !(tolerance > 0.0) || !tolerance.is_finite() {
+    if !positive(tolerance) {
         return Err(GeometryError::InvalidArgument(
             "arc fit: tolerance must be finite and positive",
         ));
     }
-    if !(t1 > t0) || !t0.is_finite() || !t1.is_finite() {
+    if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
         return Err(GeometryError::InvalidArgument(
             "arc fit: parameter interval must be finite and non-empty",
         ));
@@ -992,6 +994,7 @@ mod tests {
         let ang: Vec<f64> = (0..n).map(|i| i as f64 * TAU / n as f64).collect();
         let c = PolarCurve::new(&ang, &vec![17.5; n]).unwrap();
         let path = fit_closed(&c, 0.0005).unwrap();
+        println!("circle r 17.5 at 0.0005 mm: {} arcs", path.arc_count());
         check_chain(&path);
         assert!(path.segments.len() <= 4, "{} segments", path.segments.len());
         for s in &path.segments {

@@ -6,8 +6,10 @@ pub enum Transfer {
     /// `T(u) = u`: the cam's lift reaches the valve scaled and undistorted ("pure
     /// multiplication"). Leaves a corner between zero-lift arc and lift area.
     Linear,
-    /// A quadratic ramp on `[0, u_r]` blended C1 into a line: `T′(0) = 0`, no corner.
-    /// `T(u) = u²/(2 u_r k)` below `u_r`, `(u − u_r/2)/k` above, `k = 1 − u_r/2`.
+    /// A cubic ramp on `[0, u_r]` joined C2 to a line: `T′(0) = 0` (no corner at the
+    /// transition) and `T″(u_r) = 0` (no curvature kink in the cam where the ramp ends).
+    /// With `m = 1/(1 − u_r/3)`: `T(u) = m (u²/u_r − u³/(3 u_r²))` below `u_r`,
+    /// `m (u − u_r/3)` above.
     Ramp {
         /// The ramp's share of the cam lift, in (0, 1).
         u_r: f64,
@@ -15,19 +17,19 @@ pub enum Transfer {
 }
 
 impl Transfer {
-    /// `T(u)`, extended beyond `[0, 1]` by continuing the end pieces.
+    /// `T(u)`, extended beyond `[0, 1]` by continuing the end pieces (for the ramp, the cubic
+    /// below 0: the synthesis pads the working curve there, and a smooth continuation keeps
+    /// the working-curve spline exact at the transition).
     #[inline]
     pub fn value(self, u: f64) -> f64 {
         match self {
             Transfer::Linear => u,
             Transfer::Ramp { u_r } => {
-                let k = 1.0 - 0.5 * u_r;
-                if u < 0.0 {
-                    0.0
-                } else if u < u_r {
-                    u * u / (2.0 * u_r * k)
+                let m = 1.0 / (1.0 - u_r / 3.0);
+                if u < u_r {
+                    m * (u * u / u_r - u * u * u / (3.0 * u_r * u_r))
                 } else {
-                    (u - 0.5 * u_r) / k
+                    m * (u - u_r / 3.0)
                 }
             }
         }
@@ -39,32 +41,43 @@ impl Transfer {
         match self {
             Transfer::Linear => 1.0,
             Transfer::Ramp { u_r } => {
-                let k = 1.0 - 0.5 * u_r;
-                if u < 0.0 {
-                    0.0
-                } else if u < u_r {
-                    u / (u_r * k)
+                let m = 1.0 / (1.0 - u_r / 3.0);
+                if u < u_r {
+                    m * u * (2.0 * u_r - u) / (u_r * u_r)
                 } else {
-                    1.0 / k
+                    m
                 }
             }
         }
     }
 
     /// `T⁻¹(t)` for `t ≥ 0` (negative `t` maps to 0 for the ramp, linearly for the line).
-    #[inline]
+    ///
+    /// # Tolerance
+    ///
+    /// Exact on the line; on the cubic ramp, Newton–bisection to 1e-15 in u.
     pub fn inverse(self, t: f64) -> f64 {
         match self {
             Transfer::Linear => t,
             Transfer::Ramp { u_r } => {
-                let k = 1.0 - 0.5 * u_r;
-                let t_r = 0.5 * u_r / k;
+                let m = 1.0 / (1.0 - u_r / 3.0);
+                let t_r = m * 2.0 * u_r / 3.0;
                 if t <= 0.0 {
                     0.0
-                } else if t < t_r {
-                    (2.0 * u_r * k * t).sqrt()
+                } else if t >= t_r {
+                    t / m + u_r / 3.0
                 } else {
-                    t * k + 0.5 * u_r
+                    // T is strictly increasing on (0, u_r): the bracket always holds.
+                    hvvt_geometry::roots::bracketed(
+                        |u| (self.value(u) - t, self.slope(u)),
+                        0.0,
+                        u_r,
+                        1e-15,
+                        0.0,
+                        200,
+                    )
+                    .map(|r| r.x)
+                    .unwrap_or(f64::NAN)
                 }
             }
         }
@@ -76,14 +89,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ramp_is_c1_and_inverts() {
+    fn ramp_is_c2_and_inverts() {
         let t = Transfer::Ramp { u_r: 0.2 };
         assert_eq!(t.value(0.0), 0.0);
         assert!((t.value(1.0) - 1.0).abs() < 1e-15);
         assert_eq!(t.slope(0.0), 0.0);
-        let e = 1e-9;
-        assert!((t.value(0.2 - e) - t.value(0.2 + e)).abs() < 1e-8);
-        assert!((t.slope(0.2 - e) - t.slope(0.2 + e)).abs() < 1e-8);
+        let e = 1e-7;
+        let curv = |u: f64| (t.slope(u + e) - t.slope(u - e)) / (2.0 * e);
+        assert!((t.value(0.2 - 1e-12) - t.value(0.2 + 1e-12)).abs() < 1e-11);
+        assert!((t.slope(0.2 - 1e-12) - t.slope(0.2 + 1e-12)).abs() < 1e-10);
+        assert!(curv(0.2 - 2e-7).abs() < 1e-5 && curv(0.2 + 2e-7).abs() < 1e-5);
         for k in 0..=100 {
             let u = k as f64 / 100.0;
             assert!((t.inverse(t.value(u)) - u).abs() < 1e-12, "u = {u}");
