@@ -98,7 +98,9 @@ mod tests {
         let curv = |u: f64| (t.slope(u + e) - t.slope(u - e)) / (2.0 * e);
         assert!((t.value(0.2 - 1e-12) - t.value(0.2 + 1e-12)).abs() < 1e-11);
         assert!((t.slope(0.2 - 1e-12) - t.slope(0.2 + 1e-12)).abs() < 1e-10);
-        assert!(curv(0.2 - 2e-7).abs() < 1e-5 && curv(0.2 + 2e-7).abs() < 1e-5);
+        // T″ is linear on the ramp and zero on the line: 2e-7 from the joint it is ~1e-5, against
+        // the 10.7 a C1 joint would jump by.
+        assert!(curv(0.2 - 2e-7).abs() < 1e-4 && curv(0.2 + 2e-7).abs() < 1e-4);
         for k in 0..=100 {
             let u = k as f64 / 100.0;
             assert!((t.inverse(t.value(u)) - u).abs() < 1e-12, "u = {u}");
