@@ -47,6 +47,24 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write the EDM drawings: cam disc, eccentric disc and lever as DXF (and SVG), contours
+    /// fitted with tangent-continuous arcs.
+    Export {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// Output directory of the DXF files.
+        #[arg(long)]
+        dxf: PathBuf,
+        /// DXF version: r12 (LINE/ARC/CIRCLE, the default) or r2000 ($INSUNITS = 4).
+        #[arg(long)]
+        format: Option<String>,
+        /// Arc-fit tolerance in mm (default: the spec's, 0.0005).
+        #[arg(long)]
+        tolerance: Option<f64>,
+        /// R2000 only: write each path as one LWPOLYLINE with bulges.
+        #[arg(long)]
+        polylines: bool,
+    },
     /// Check every limit of the spec (curvature, accelerations, pressure angles, unwanted lift,
     /// continuity) over the phase range; exit 0 when all hold, 1 otherwise.
     Check {

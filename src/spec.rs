@@ -116,6 +116,13 @@ pub struct LeverSpec {
     pub cam_roller: [f64; 2],
     pub eccentric_roller: [f64; 2],
     pub guide_point: Option<[f64; 2]>,
+    /// Bore diameter of both roller axles in the lever drawing, mm.
+    #[serde(default = "default_axle_bore")]
+    pub axle_bore_diameter: f64,
+}
+
+fn default_axle_bore() -> f64 {
+    6.0
 }
 
 #[derive(Debug, Deserialize, Default)]
@@ -229,13 +236,18 @@ pub struct ExportSpec {
     /// Arc-fit tolerance, mm.
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+    /// "r12" (default) or "r2000".
+    #[serde(default = "default_format")]
+    pub format: String,
+}
+
+fn default_format() -> String {
+    "r12".into()
 }
 
 impl Default for ExportSpec {
     fn default() -> Self {
-        ExportSpec {
-            tolerance: default_tolerance(),
-        }
+        ExportSpec { tolerance: default_tolerance(), format: default_format() }
     }
 }
 

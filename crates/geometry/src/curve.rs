@@ -125,6 +125,41 @@ impl ParamCurve for PolarCurve {
     }
 }
 
+/// The offset of a curve at signed distance `distance` along its left normal (the envelope of
+/// circles of that radius centred on the curve), as a curve in its own right.
+///
+/// `deriv` is exact: `c′(1 − dκ)`. `deriv2` differentiates `deriv` by a central difference with
+/// step `1e-6` of the parameter range.
+///
+/// # Tolerance
+///
+/// `deriv2` is accurate to O(h²) of the base curve's fourth derivative; nothing else is
+/// approximated. The offset is regular only where `1 − dκ > 0`.
+#[derive(Clone, Copy, Debug)]
+pub struct Offset<'a, C: ?Sized> {
+    /// The base curve.
+    pub curve: &'a C,
+    /// Signed distance along the left normal, mm.
+    pub distance: f64,
+}
+
+impl<C: ParamCurve + ?Sized> ParamCurve for Offset<'_, C> {
+    fn domain(&self) -> (f64, f64) {
+        self.curve.domain()
+    }
+    fn eval(&self, t: f64) -> Point {
+        self.curve.offset_point(t, self.distance)
+    }
+    fn deriv(&self, t: f64) -> Vec2 {
+        self.curve.deriv(t) * (1.0 - self.distance * self.curve.curvature(t))
+    }
+    fn deriv2(&self, t: f64) -> Vec2 {
+        let (a, b) = self.domain();
+        let h = 1e-6 * (b - a);
+        (self.deriv(t + h) - self.deriv(t - h)) * (0.5 / h)
+    }
+}
+
 /// A parametric curve through points `p_i` at parameters `t_i`: one cubic spline per
 /// coordinate.
 #[derive(Clone, Debug)]

@@ -19,4 +19,4 @@ pub use disk::{lift_at, synthesize_cam, synthesize_eccentric, DiskProfile, Pitch
 pub use error::SynthesisError;
 pub use layout::{Derivation, Disk, Layout, LayoutInput, Rocker, Sense, LAYOUT_TOLERANCE};
 pub use transfer::Transfer;
-pub use working::{RockerContact, WorkingCurve};
+pub use working::{RockerContact, WorkingContour, WorkingCurve};

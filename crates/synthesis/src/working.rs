@@ -44,6 +44,49 @@ pub struct WorkingCurve {
     pub u_max: f64,
 }
 
+/// The working-curve contour as one curve, for drawings: the zero-lift arc on `t ∈ [−1, 0]`
+/// (from `span` radians before the transition up to it), then the lift-area contour on
+/// `t ∈ [0, u_end]`. Tangent-continuous at `t = 0` when the transfer law has a ramp.
+#[derive(Clone, Copy, Debug)]
+pub struct WorkingContour<'a> {
+    curve: &'a WorkingCurve,
+    span: f64,
+    u_end: f64,
+}
+
+impl WorkingContour<'_> {
+    fn arc_angle(&self, t: f64) -> f64 {
+        self.curve.transition_angle + self.curve.direction * self.span * t
+    }
+}
+
+impl ParamCurve for WorkingContour<'_> {
+    fn domain(&self) -> (f64, f64) {
+        (-1.0, self.u_end)
+    }
+    fn eval(&self, t: f64) -> Point {
+        if t < 0.0 {
+            self.curve.center + Vec2::from_angle(self.arc_angle(t)) * self.curve.arc_contour_radius()
+        } else {
+            self.curve.contour_point(t)
+        }
+    }
+    fn deriv(&self, t: f64) -> Vec2 {
+        if t < 0.0 {
+            Vec2::from_angle(self.arc_angle(t)).perp() * (self.curve.arc_contour_radius() * self.curve.direction * self.span)
+        } else {
+            hvvt_geometry::Offset { curve: &self.curve.pitch, distance: self.curve.toward_center * self.curve.roller_radius }.deriv(t)
+        }
+    }
+    fn deriv2(&self, t: f64) -> Vec2 {
+        if t < 0.0 {
+            -Vec2::from_angle(self.arc_angle(t)) * (self.curve.arc_contour_radius() * (self.span * self.span))
+        } else {
+            hvvt_geometry::Offset { curve: &self.curve.pitch, distance: self.curve.toward_center * self.curve.roller_radius }.deriv2(t)
+        }
+    }
+}
+
 /// Where the rocker roller touches the lever.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RockerContact {
@@ -228,6 +271,12 @@ impl WorkingCurve {
             span = span.max(self.direction * hvvt_geometry::wrap_angle(self.transition_angle - a));
         }
         Ok(span + 5f64.to_radians())
+    }
+
+    /// The contour as one curve (zero-lift arc reaching `span` radians back, lift area up to
+    /// `u_end`), for drawings.
+    pub fn contour(&self, span: f64, u_end: f64) -> WorkingContour<'_> {
+        WorkingContour { curve: self, span, u_end: u_end.min(self.u_max) }
     }
 
     /// The contour of the zero-lift arc: centre G, radius R_g − r3.
