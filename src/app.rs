@@ -3,10 +3,10 @@
 use crate::args::{Args, Command};
 use crate::spec::{Loaded, SpecError};
 use clap::Parser;
-use hvvt_export::table::{to_json, Outputs, Table};
 use hvvt_export::dxf::{DxfOptions, DxfVersion};
 use hvvt_export::part::{cam_disc, lever, Keyway, PartNotes, Rotation};
 use hvvt_export::svg::to_svg;
+use hvvt_export::table::{to_json, Outputs, Table};
 use hvvt_geometry::arcfit::{fit_arcs_with_breaks, fit_closed};
 use hvvt_geometry::{Offset, ParamCurve};
 use hvvt_kinematics::{Mechanism, Run, RunOptions, Summary};
@@ -79,7 +79,13 @@ pub fn run() -> Result<ExitCode, AppError> {
                 print!("{}", summary_table(&summaries, settings.options.threshold));
             }
         }
-        Command::Export { spec, dxf, format, tolerance, polylines } => {
+        Command::Export {
+            spec,
+            dxf,
+            format,
+            tolerance,
+            polylines,
+        } => {
             let loaded = Loaded::read(&spec)?;
             let opts = ExportSettings::resolve(&loaded, format.as_deref(), tolerance, polylines)?;
             let design = synthesize(&loaded)?;
@@ -544,37 +550,72 @@ pub struct ExportSettings {
 
 impl ExportSettings {
     /// Resolves CLI options over the spec's `[export]` table.
-    pub fn resolve(loaded: &Loaded, format: Option<&str>, tolerance: Option<f64>, polylines: bool) -> Result<ExportSettings, AppError> {
+    pub fn resolve(
+        loaded: &Loaded,
+        format: Option<&str>,
+        tolerance: Option<f64>,
+        polylines: bool,
+    ) -> Result<ExportSettings, AppError> {
         let spec = &loaded.spec.export;
         let tolerance = tolerance.unwrap_or(spec.tolerance);
         if !(tolerance.is_finite() && tolerance > 0.0) {
-            return Err(AppError(format!("--tolerance / export.tolerance: {tolerance} mm must be a positive length")));
+            return Err(AppError(format!(
+                "--tolerance / export.tolerance: {tolerance} mm must be a positive length"
+            )));
         }
-        let version = match format.unwrap_or(&spec.format).to_ascii_lowercase().as_str() {
-            "r12" => DxfVersion::R12,
-            "r2000" => DxfVersion::R2000,
-            other => return Err(AppError(format!("--format / export.format: unknown DXF version \"{other}\" (use r12 or r2000)"))),
-        };
+        let version =
+            match format.unwrap_or(&spec.format).to_ascii_lowercase().as_str() {
+                "r12" => DxfVersion::R12,
+                "r2000" => DxfVersion::R2000,
+                other => return Err(AppError(format!(
+                    "--format / export.format: unknown DXF version \"{other}\" (use r12 or r2000)"
+                ))),
+            };
         if polylines && version != DxfVersion::R2000 {
             return Err(AppError("--polylines needs --format r2000 (R12 has no bulge polylines the shops read reliably)".into()));
         }
-        Ok(ExportSettings { dxf: DxfOptions { version, polylines }, tolerance })
+        Ok(ExportSettings {
+            dxf: DxfOptions { version, polylines },
+            tolerance,
+        })
     }
 }
 
 /// Adds the drawings (DXF and SVG) of cam disc, eccentric disc and lever; returns one line per
 /// part with its arc count and measured fit deviation.
-fn export_outputs(loaded: &Loaded, design: &Design, dir: &Path, opts: &ExportSettings, out: &mut Outputs) -> Result<Vec<String>, AppError> {
+fn export_outputs(
+    loaded: &Loaded,
+    design: &Design,
+    dir: &Path,
+    opts: &ExportSettings,
+    out: &mut Outputs,
+) -> Result<Vec<String>, AppError> {
     let id = loaded.design_id();
     let mut lines = Vec::new();
     let tol = opts.tolerance;
     for (p, bore, field, name) in [
-        (&design.cam, loaded.spec.cam.bore_diameter, "cam.bore_diameter", "cam"),
-        (&design.eccentric, loaded.spec.eccentric.bore_diameter, "eccentric.bore_diameter", "eccentric"),
+        (
+            &design.cam,
+            loaded.spec.cam.bore_diameter,
+            "cam.bore_diameter",
+            "cam",
+        ),
+        (
+            &design.eccentric,
+            loaded.spec.eccentric.bore_diameter,
+            "eccentric.bore_diameter",
+            "eccentric",
+        ),
     ] {
-        let bore = bore.ok_or_else(|| AppError::from(loaded.error(field, "missing: the bore of the disc drawing, mm")))?;
-        let contour = Offset { curve: &p.pitch, distance: p.roller_radius };
-        let path = fit_closed(&contour, tol).map_err(|e| AppError(format!("{name} contour arc fit: {e}")))?;
+        let bore = bore.ok_or_else(|| {
+            AppError::from(loaded.error(field, "missing: the bore of the disc drawing, mm"))
+        })?;
+        let contour = Offset {
+            curve: &p.pitch,
+            distance: p.roller_radius,
+        };
+        let path = fit_closed(&contour, tol)
+            .map_err(|e| AppError(format!("{name} contour arc fit: {e}")))?;
         // Angle zero of the lift curve: where the roller sits at disk angle 0, seen from the shaft.
         let zero = p.samples[0].psi;
         let notes = PartNotes {
@@ -586,20 +627,47 @@ fn export_outputs(loaded: &Loaded, design: &Design, dir: &Path, opts: &ExportSet
                 hvvt_synthesis::Sense::Cw => Rotation::Cw,
             }),
             extra: vec![
-                format!("LIFT CURVE ZERO AT {:.4} DEG CCW FROM THE KEYWAY CENTRELINE", (zero - std::f64::consts::FRAC_PI_2).to_degrees().rem_euclid(360.0)),
-                format!("ROLLER RADIUS {} MM, MAX LIFT {:.6} MM", p.roller_radius, p.samples.iter().map(|s| s.lift).fold(0.0, f64::max)),
+                format!(
+                    "LIFT CURVE ZERO AT {:.4} DEG CCW FROM THE KEYWAY CENTRELINE",
+                    (zero - std::f64::consts::FRAC_PI_2)
+                        .to_degrees()
+                        .rem_euclid(360.0)
+                ),
+                format!(
+                    "ROLLER RADIUS {} MM, MAX LIFT {:.6} MM",
+                    p.roller_radius,
+                    p.samples.iter().map(|s| s.lift).fold(0.0, f64::max)
+                ),
             ],
         };
-        let drawing = cam_disc(&path, bore, Keyway::Din6885, std::f64::consts::FRAC_PI_2, zero, &notes)
-            .map_err(|e| AppError::from(loaded.error(field, e)))?;
-        lines.push(format!("{name} disc: {} arcs, {} lines, fit deviation {:.3e} mm (tolerance {tol} mm)", path.arc_count(), path.line_count(), path.max_deviation));
-        out.add(dir.join(format!("{name}_disc.dxf")), drawing.to_dxf_with(opts.dxf));
+        let drawing = cam_disc(
+            &path,
+            bore,
+            Keyway::Din6885,
+            std::f64::consts::FRAC_PI_2,
+            zero,
+            &notes,
+        )
+        .map_err(|e| AppError::from(loaded.error(field, e)))?;
+        lines.push(format!(
+            "{name} disc: {} arcs, {} lines, fit deviation {:.3e} mm (tolerance {tol} mm)",
+            path.arc_count(),
+            path.line_count(),
+            path.max_deviation
+        ));
+        out.add(
+            dir.join(format!("{name}_disc.dxf")),
+            drawing.to_dxf_with(opts.dxf),
+        );
         out.add(dir.join(format!("{name}_disc.svg")), to_svg(&drawing));
     }
     let wc = &design.working;
-    let span = wc.zero_lift_span(&design.layout).map_err(|e| AppError(format!("working curve zero-lift arc: {e}")))?;
+    let span = wc
+        .zero_lift_span(&design.layout)
+        .map_err(|e| AppError(format!("working curve zero-lift arc: {e}")))?;
     let contour = wc.contour(span, 1.0);
-    let path = fit_arcs_with_breaks(&contour, -1.0, 1.0, &[0.0], false, tol).map_err(|e| AppError(format!("working curve arc fit: {e}")))?;
+    let path = fit_arcs_with_breaks(&contour, -1.0, 1.0, &[0.0], false, tol)
+        .map_err(|e| AppError(format!("working curve arc fit: {e}")))?;
     let l = &design.layout;
     let bore = loaded.spec.lever.axle_bore_diameter;
     let notes = PartNotes {
@@ -609,11 +677,21 @@ fn export_outputs(loaded: &Loaded, design: &Design, dir: &Path, opts: &ExportSet
         rotation: None,
         extra: vec![
             "LEVER FRAME = HEAD FRAME IN THE REFERENCE CONFIGURATION".into(),
-            format!("ZERO-LIFT ARC R {:.6} MM ABOUT THE GUIDE POINT; TRANSITION CORNER {:.4} DEG", wc.arc_contour_radius(), wc.corner.to_degrees()),
+            format!(
+                "ZERO-LIFT ARC R {:.6} MM ABOUT THE GUIDE POINT; TRANSITION CORNER {:.4} DEG",
+                wc.arc_contour_radius(),
+                wc.corner.to_degrees()
+            ),
         ],
     };
-    let drawing = lever(&path, &[(l.p1, bore), (l.p2, bore)], l.p1, &notes).map_err(|e| AppError(format!("lever drawing: {e}")))?;
-    lines.push(format!("lever working curve: {} arcs, {} lines, fit deviation {:.3e} mm (tolerance {tol} mm)", path.arc_count(), path.line_count(), path.max_deviation));
+    let drawing = lever(&path, &[(l.p1, bore), (l.p2, bore)], l.p1, &notes)
+        .map_err(|e| AppError(format!("lever drawing: {e}")))?;
+    lines.push(format!(
+        "lever working curve: {} arcs, {} lines, fit deviation {:.3e} mm (tolerance {tol} mm)",
+        path.arc_count(),
+        path.line_count(),
+        path.max_deviation
+    ));
     out.add(dir.join("lever.dxf"), drawing.to_dxf_with(opts.dxf));
     out.add(dir.join("lever.svg"), to_svg(&drawing));
     Ok(lines)

@@ -247,7 +247,10 @@ fn default_format() -> String {
 
 impl Default for ExportSpec {
     fn default() -> Self {
-        ExportSpec { tolerance: default_tolerance(), format: default_format() }
+        ExportSpec {
+            tolerance: default_tolerance(),
+            format: default_format(),
+        }
     }
 }
 

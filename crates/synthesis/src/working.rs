@@ -66,23 +66,34 @@ impl ParamCurve for WorkingContour<'_> {
     }
     fn eval(&self, t: f64) -> Point {
         if t < 0.0 {
-            self.curve.center + Vec2::from_angle(self.arc_angle(t)) * self.curve.arc_contour_radius()
+            self.curve.center
+                + Vec2::from_angle(self.arc_angle(t)) * self.curve.arc_contour_radius()
         } else {
             self.curve.contour_point(t)
         }
     }
     fn deriv(&self, t: f64) -> Vec2 {
         if t < 0.0 {
-            Vec2::from_angle(self.arc_angle(t)).perp() * (self.curve.arc_contour_radius() * self.curve.direction * self.span)
+            Vec2::from_angle(self.arc_angle(t)).perp()
+                * (self.curve.arc_contour_radius() * self.curve.direction * self.span)
         } else {
-            hvvt_geometry::Offset { curve: &self.curve.pitch, distance: self.curve.toward_center * self.curve.roller_radius }.deriv(t)
+            hvvt_geometry::Offset {
+                curve: &self.curve.pitch,
+                distance: self.curve.toward_center * self.curve.roller_radius,
+            }
+            .deriv(t)
         }
     }
     fn deriv2(&self, t: f64) -> Vec2 {
         if t < 0.0 {
-            -Vec2::from_angle(self.arc_angle(t)) * (self.curve.arc_contour_radius() * (self.span * self.span))
+            -Vec2::from_angle(self.arc_angle(t))
+                * (self.curve.arc_contour_radius() * (self.span * self.span))
         } else {
-            hvvt_geometry::Offset { curve: &self.curve.pitch, distance: self.curve.toward_center * self.curve.roller_radius }.deriv2(t)
+            hvvt_geometry::Offset {
+                curve: &self.curve.pitch,
+                distance: self.curve.toward_center * self.curve.roller_radius,
+            }
+            .deriv2(t)
         }
     }
 }
@@ -276,7 +287,11 @@ impl WorkingCurve {
     /// The contour as one curve (zero-lift arc reaching `span` radians back, lift area up to
     /// `u_end`), for drawings.
     pub fn contour(&self, span: f64, u_end: f64) -> WorkingContour<'_> {
-        WorkingContour { curve: self, span, u_end: u_end.min(self.u_max) }
+        WorkingContour {
+            curve: self,
+            span,
+            u_end: u_end.min(self.u_max),
+        }
     }
 
     /// The contour of the zero-lift arc: centre G, radius R_g − r3.
