@@ -563,14 +563,15 @@ impl ExportSettings {
                 "--tolerance / export.tolerance: {tolerance} mm must be a positive length"
             )));
         }
-        let version =
-            match format.unwrap_or(&spec.format).to_ascii_lowercase().as_str() {
-                "r12" => DxfVersion::R12,
-                "r2000" => DxfVersion::R2000,
-                other => return Err(AppError(format!(
+        let version = match format.unwrap_or(&spec.format).to_ascii_lowercase().as_str() {
+            "r12" => DxfVersion::R12,
+            "r2000" => DxfVersion::R2000,
+            other => {
+                return Err(AppError(format!(
                     "--format / export.format: unknown DXF version \"{other}\" (use r12 or r2000)"
-                ))),
-            };
+                )))
+            }
+        };
         if polylines && version != DxfVersion::R2000 {
             return Err(AppError("--polylines needs --format r2000 (R12 has no bulge polylines the shops read reliably)".into()));
         }

@@ -186,8 +186,7 @@ impl SplineCurve {
     /// Point and first derivative at `t` (the contact solve's inner loop).
     #[inline]
     pub fn point_d1(&self, t: f64) -> (Point, Vec2) {
-        let (x, dx) = self.x.value_d1(t);
-        let (y, dy) = self.y.value_d1(t);
+        let ((x, dx), (y, dy)) = self.x.value_d1_with(&self.y, t);
         (Point::new(x, y), Vec2::new(dx, dy))
     }
 

@@ -165,6 +165,22 @@ impl CubicSpline {
         self.period
     }
 
+    /// Value and first derivative of this spline and of `other` at `x`, locating the piece once.
+    /// `other` must have been built on the same knots (as both coordinates of a
+    /// [`crate::SplineCurve`] are).
+    #[inline]
+    pub(crate) fn value_d1_with(&self, other: &CubicSpline, x: f64) -> ((f64, f64), (f64, f64)) {
+        let (i, t) = self.locate(x);
+        let eval = |c: &[f64; 4]| {
+            let [a, b, cc, d] = *c;
+            (
+                a + t * (b + t * (cc + t * d)),
+                b + t * (2.0 * cc + 3.0 * t * d),
+            )
+        };
+        (eval(&self.coef[i]), eval(&other.coef[i]))
+    }
+
     #[inline]
     fn locate(&self, x: f64) -> (usize, f64) {
         let x0 = self.xs[0];
