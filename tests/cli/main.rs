@@ -1,5 +1,8 @@
 //! The integration tests of hvvt: one test binary, one module per capability.
 
+// Tests fail loudly by design; the workspace lint against unwrap is for library code.
+#![allow(clippy::unwrap_used)]
+
 mod errors;
 mod pipeline;
 mod regression;

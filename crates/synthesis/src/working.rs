@@ -305,8 +305,6 @@ impl WorkingCurve {
     }
 }
 
-/// Helper for tests and callers: a spline through exact samples of a function, to compare.
-
 #[cfg(test)]
 mod tests {
     use super::*;
