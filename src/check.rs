@@ -1,15 +1,541 @@
 //! `hvvt check`: every limit of the spec, with value, limit, margin and where.
+//!
+//! The limits (the spec's `[limits]` table, [`LimitsSpec`]) are checked over the phase range
+//! (`limits.phase`, default `simulation.phase`) at the simulation's cam-angle step:
+//!
+//! | limit | value | holds when |
+//! |---|---|---|
+//! | `acc_max` | largest valve acceleration over all phases | value ≤ limit |
+//! | `acc_min` | smallest (most negative) acceleration | value ≥ limit |
+//! | `jerk_max` | largest \|jerk\| (continuity: a lift, velocity or acceleration step shows as a jerk spike) | value ≤ limit |
+//! | `unwanted_lift` | largest lift outside the intended event (zero-lift integrity) | value ≤ limit |
+//! | `<part>.undercut` | smallest convex pitch radius of curvature | value ≥ roller radius + margin |
+//! | `<part>.concave` | smallest concave contour radius of curvature | value ≥ wire radius + spark gap |
+//! | `pressure_angle.<contact>` | largest pressure angle at the cam, eccentric, rocker roller | value ≤ limit |
+//!
+//! Margin is the distance to the limit, positive when the limit holds.
 
-use crate::app::AppError;
+use crate::app::{simulate, synthesize, AppError, SimSettings};
 use crate::spec::Loaded;
+use hvvt_export::table::to_json;
+use hvvt_kinematics::analysis::{self, ContourCurvature, Sweep};
+use hvvt_kinematics::{Mechanism, Run};
+use hvvt_synthesis::Design;
 use serde::Deserialize;
+use serde_json::json;
 use std::process::ExitCode;
 
-/// The `[limits]` table of the spec.
-#[derive(Debug, Default, Deserialize)]
-pub struct LimitsSpec {}
+/// The `[limits]` table of the spec. Every field has a default; angles are in degrees,
+/// lengths in mm, derivatives per cam radian.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct LimitsSpec {
+    /// Largest valve acceleration allowed, mm/rad² (per cam radian). Default +70, the paper's
+    /// maximum closing acceleration.
+    pub acc_max: f64,
+    /// Smallest (most negative) valve acceleration allowed, mm/rad². Default −26, the limit the
+    /// paper carries over from UniValve (valve-spring force).
+    pub acc_min: f64,
+    /// Largest |jerk| allowed, mm/rad³. Default 5000: the motion laws of DESIGN §7 at the
+    /// reference's 60° flanks and 9 mm stay below 500; a step in acceleration, velocity or lift
+    /// at the 0.1° step gives a spike far above 5000.
+    pub jerk_max: f64,
+    /// Largest valve lift allowed outside the intended event, mm. Default 0.01.
+    pub unwanted_lift: f64,
+    /// Extra margin on the undercut check, mm: a convex pitch radius of curvature must be at
+    /// least roller radius + margin. Default 0 (the undercut limit itself; DESIGN §8 gives
+    /// 2–3 × the roller radius as a rule of thumb).
+    pub undercut_margin: f64,
+    /// EDM wire radius, mm. Default 0.125 (0.25 mm wire).
+    pub wire_radius: f64,
+    /// EDM spark gap (overcut per side), mm. Default 0.03. A concave contour radius must be at
+    /// least wire radius + spark gap.
+    pub spark_gap: f64,
+    /// Largest pressure angle at the cam roller (normal against the guide tangent), degrees.
+    /// Default 30 (the usual limit of a translating roller follower).
+    pub pressure_angle_cam: f64,
+    /// Largest pressure angle at the eccentric roller (normal against the tangent of its circle
+    /// about the cam-roller axle), degrees. Default 30.
+    pub pressure_angle_eccentric: f64,
+    /// Largest pressure angle at the rocker roller (working-curve normal against the tangent of
+    /// the roller's circle about the rocker pivot), degrees. Default 35 (the usual limit of a
+    /// pivoting roller follower).
+    pub pressure_angle_rocker: f64,
+    /// Phase range `[from, to]` over which the limits must hold, degrees. Default
+    /// `simulation.phase`.
+    pub phase: Option<[f64; 2]>,
+    /// Phase step over that range, degrees. Default `simulation.phase_step`.
+    pub phase_step: Option<f64>,
+}
 
-/// Runs the check.
-pub fn run(_loaded: &Loaded, _json: bool) -> Result<ExitCode, AppError> {
-    Err(AppError("hvvt check is not implemented yet".into()))
+impl Default for LimitsSpec {
+    fn default() -> Self {
+        LimitsSpec {
+            acc_max: 70.0,
+            acc_min: -26.0,
+            jerk_max: 5000.0,
+            unwanted_lift: 0.01,
+            undercut_margin: 0.0,
+            wire_radius: 0.125,
+            spark_gap: 0.03,
+            pressure_angle_cam: 30.0,
+            pressure_angle_eccentric: 30.0,
+            pressure_angle_rocker: 35.0,
+            phase: None,
+            phase_step: None,
+        }
+    }
+}
+
+/// Whether a limit is an upper or a lower bound.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// The value must not exceed the limit.
+    Max,
+    /// The value must not fall below the limit.
+    Min,
+}
+
+/// One checked limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LimitRow {
+    /// Key, e.g. `acc_min` or `cam.undercut`.
+    pub name: String,
+    /// What it is, in words.
+    pub description: String,
+    /// The worst value found (`None`: nothing to check, e.g. a contour without concave parts).
+    pub value: Option<f64>,
+    /// The limit.
+    pub limit: f64,
+    /// Upper or lower bound.
+    pub bound: Bound,
+    /// Unit of value and limit.
+    pub unit: &'static str,
+    /// Where the worst value occurs.
+    pub at: String,
+}
+
+impl LimitRow {
+    /// Distance to the limit, positive when it holds.
+    pub fn margin(&self) -> Option<f64> {
+        self.value.map(|v| match self.bound {
+            Bound::Max => self.limit - v,
+            Bound::Min => v - self.limit,
+        })
+    }
+
+    /// Whether the limit holds (a missing value holds; a non-finite one does not).
+    pub fn pass(&self) -> bool {
+        self.margin().is_none_or(|m| m >= 0.0)
+    }
+}
+
+/// Everything the check (and the report) computes for a design over its phase range.
+pub struct Evaluation {
+    /// The synthesised design.
+    pub design: Design,
+    /// Its mechanism.
+    pub mech: Mechanism,
+    /// The cam-angle step and threshold used.
+    pub settings: SimSettings,
+    /// One run per phase.
+    pub runs: Vec<Run>,
+    /// One sweep (states and pressure angles) per phase.
+    pub sweeps: Vec<Sweep>,
+    /// Curvature of cam, eccentric and working curve.
+    pub curvature: [ContourCurvature; 3],
+    /// The checked limits.
+    pub rows: Vec<LimitRow>,
+}
+
+/// The phase argument for [`SimSettings::resolve`]: the limits' range, else the simulation's.
+fn phase_arg(loaded: &Loaded) -> Option<String> {
+    let l = &loaded.spec.limits;
+    let sim = &loaded.spec.simulation;
+    let [a, b] = l.phase.or(sim.phase)?;
+    Some(format!(
+        "{a}:{b}:{}",
+        l.phase_step.unwrap_or(sim.phase_step)
+    ))
+}
+
+/// Synthesises, simulates and checks the design at `phase` (a `--phase` argument) or over the
+/// limits' phase range.
+///
+/// # Errors
+///
+/// Bad settings, a failed synthesis or solve.
+pub fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluation, AppError> {
+    let phase = phase.map(str::to_string).or_else(|| phase_arg(loaded));
+    let settings = SimSettings::resolve(loaded, phase.as_deref(), None, None)?;
+    let design = synthesize(loaded)?;
+    let mech = Mechanism::from_design(&design);
+    let runs = simulate(&design, &mech, &settings)?;
+    let sweeps = settings
+        .phases_deg
+        .iter()
+        .map(|&p| analysis::sweep(&mech, p.to_radians(), settings.options.step))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| AppError(e.to_string()))?;
+    let wc = analysis::working_curvature(&design.working, &design.layout, 200, 1000)
+        .map_err(|e| AppError(format!("working curve zero-lift arc: {e}")))?;
+    let curvature = [
+        analysis::disk_curvature(&design.cam),
+        analysis::disk_curvature(&design.eccentric),
+        wc,
+    ];
+    let rows = limit_rows(&loaded.spec.limits, &runs, &sweeps, &curvature);
+    Ok(Evaluation {
+        design,
+        mech,
+        settings,
+        runs,
+        sweeps,
+        curvature,
+        rows,
+    })
+}
+
+fn deg(x: f64) -> String {
+    format!("{:.1}°", x)
+}
+
+/// Where along a contour a station lies.
+fn station(c: &ContourCurvature, i: usize) -> String {
+    let s = &c.samples[i];
+    if c.part == "working curve" {
+        if s.param < 0.0 {
+            format!(
+                "working curve, zero-lift arc {} from the transition",
+                deg(s.param.to_degrees())
+            )
+        } else {
+            format!("working curve at u = {:.3}", s.param)
+        }
+    } else {
+        format!(
+            "{} at {} angle {}",
+            c.part,
+            c.part,
+            deg(s.param.to_degrees())
+        )
+    }
+}
+
+/// The worst of `f` over every (phase, sample), with "cam angle, phase" as where.
+fn worst_over<T>(
+    items: &[T],
+    phase_of: impl Fn(&T) -> f64,
+    values: impl Fn(&T) -> Vec<(f64, f64)>,
+    better: impl Fn(f64, f64) -> bool,
+) -> Option<(f64, String)> {
+    let mut best: Option<(f64, String)> = None;
+    for it in items {
+        for (theta, v) in values(it) {
+            if best.as_ref().is_none_or(|b| better(v, b.0)) {
+                best = Some((
+                    v,
+                    format!(
+                        "cam angle {}, phase {}",
+                        deg(theta.to_degrees()),
+                        deg(phase_of(it).to_degrees())
+                    ),
+                ));
+            }
+        }
+    }
+    best
+}
+
+fn limit_rows(
+    lim: &LimitsSpec,
+    runs: &[Run],
+    sweeps: &[Sweep],
+    curvature: &[ContourCurvature; 3],
+) -> Vec<LimitRow> {
+    let mut rows = Vec::new();
+    let zip = |r: &Run, f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
+        (0..r.lift.len()).map(|i| (r.cam_angle[i], f(i))).collect()
+    };
+    let mut push = |name: &str,
+                    description: &str,
+                    found: Option<(f64, String)>,
+                    limit: f64,
+                    bound: Bound,
+                    unit: &'static str| {
+        let (value, at) = match found {
+            Some((v, at)) => (Some(v), at),
+            None => (None, "-".into()),
+        };
+        rows.push(LimitRow {
+            name: name.into(),
+            description: description.into(),
+            value,
+            limit,
+            bound,
+            unit,
+            at,
+        });
+    };
+    let gt = |a: f64, b: f64| a > b || a.is_nan();
+    let lt = |a: f64, b: f64| a < b || a.is_nan();
+    push(
+        "acc_max",
+        "largest valve acceleration",
+        worst_over(runs, |r| r.phase, |r| zip(r, &|i| r.acceleration[i]), gt),
+        lim.acc_max,
+        Bound::Max,
+        "mm/rad²",
+    );
+    push(
+        "acc_min",
+        "smallest (most negative) valve acceleration",
+        worst_over(runs, |r| r.phase, |r| zip(r, &|i| r.acceleration[i]), lt),
+        lim.acc_min,
+        Bound::Min,
+        "mm/rad²",
+    );
+    push(
+        "jerk_max",
+        "largest |jerk| (continuity of lift, velocity, acceleration)",
+        worst_over(runs, |r| r.phase, |r| zip(r, &|i| r.jerk[i].abs()), gt),
+        lim.jerk_max,
+        Bound::Max,
+        "mm/rad³",
+    );
+    let unwanted = runs
+        .iter()
+        .filter_map(|r| {
+            let s = &r.summary;
+            s.unwanted_lift.map(|u| {
+                let at = match s.unwanted_at_deg {
+                    Some(a) => format!("cam angle {}, phase {}", deg(a), deg(s.phase_deg)),
+                    None => format!("nowhere (phase {})", deg(s.phase_deg)),
+                };
+                (u, at)
+            })
+        })
+        .fold(None::<(f64, String)>, |acc, x| match acc {
+            Some(a) if !gt(x.0, a.0) => Some(a),
+            _ => Some(x),
+        });
+    push(
+        "unwanted_lift",
+        "largest lift outside the intended event (zero-lift integrity)",
+        unwanted,
+        lim.unwanted_lift,
+        Bound::Max,
+        "mm",
+    );
+    let keys = ["cam", "eccentric", "working_curve"];
+    for (c, key) in curvature.iter().zip(keys) {
+        push(
+            &format!("{key}.undercut"),
+            &format!(
+                "smallest convex pitch radius of curvature of the {} (no undercut: ≥ roller radius {} mm + margin)",
+                c.part, c.roller_radius
+            ),
+            c.min_convex_pitch_radius().map(|(v, i)| (v, station(c, i))),
+            c.roller_radius + lim.undercut_margin,
+            Bound::Min,
+            "mm",
+        );
+        push(
+            &format!("{key}.concave"),
+            &format!(
+                "smallest concave contour radius of the {} (EDM: ≥ wire radius + spark gap)",
+                c.part
+            ),
+            c.min_concave_contour_radius()
+                .map(|(v, i)| (v, station(c, i))),
+            lim.wire_radius + lim.spark_gap,
+            Bound::Min,
+            "mm",
+        );
+    }
+    let pa = |f: fn(&analysis::PressureAngles) -> f64| {
+        move |s: &Sweep| -> Vec<(f64, f64)> {
+            s.cam_angle
+                .iter()
+                .zip(&s.pressure)
+                .map(|(&t, p)| (t, f(p).to_degrees()))
+                .collect()
+        }
+    };
+    push(
+        "pressure_angle.cam",
+        "largest pressure angle at the cam roller (against the guide)",
+        worst_over(sweeps, |s| s.phase, pa(|p| p.cam), gt),
+        lim.pressure_angle_cam,
+        Bound::Max,
+        "deg",
+    );
+    push(
+        "pressure_angle.eccentric",
+        "largest pressure angle at the eccentric roller (against its circle about P1)",
+        worst_over(sweeps, |s| s.phase, pa(|p| p.eccentric), gt),
+        lim.pressure_angle_eccentric,
+        Bound::Max,
+        "deg",
+    );
+    push(
+        "pressure_angle.rocker",
+        "largest pressure angle at the rocker roller (against its circle about the pivot)",
+        worst_over(sweeps, |s| s.phase, pa(|p| p.rocker), gt),
+        lim.pressure_angle_rocker,
+        Bound::Max,
+        "deg",
+    );
+    rows
+}
+
+fn num(x: Option<f64>) -> String {
+    match x {
+        Some(v) if v.abs() >= 1e4 => format!("{v:.4e}"),
+        Some(v) => format!("{v:.4}"),
+        None => "-".into(),
+    }
+}
+
+/// The check as text cells: limit, value, limit, margin, unit, where, status.
+pub fn table_cells(rows: &[LimitRow]) -> (Vec<String>, Vec<Vec<String>>) {
+    let header = [
+        "limit", "value", "bound", "margin", "unit", "where", "status",
+    ]
+    .map(String::from)
+    .to_vec();
+    let cells = rows
+        .iter()
+        .map(|r| {
+            let op = match r.bound {
+                Bound::Max => "≤",
+                Bound::Min => "≥",
+            };
+            vec![
+                r.name.clone(),
+                num(r.value),
+                format!("{op} {}", num(Some(r.limit))),
+                num(r.margin()),
+                r.unit.to_string(),
+                r.at.clone(),
+                if r.pass() { "ok" } else { "FAIL" }.to_string(),
+            ]
+        })
+        .collect();
+    (header, cells)
+}
+
+/// The check as an aligned text table.
+pub fn text_table(rows: &[LimitRow]) -> String {
+    let (header, cells) = table_cells(rows);
+    let mut width: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
+    for row in &cells {
+        for (w, c) in width.iter_mut().zip(row) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let line = |row: &[String]| -> String {
+        let mut s = String::new();
+        for (k, (c, w)) in row.iter().zip(&width).enumerate() {
+            let pad = w - c.chars().count();
+            // Numbers right-aligned, text left-aligned.
+            if (1..=3).contains(&k) {
+                s += &" ".repeat(pad);
+                s += c;
+            } else {
+                s += c;
+                s += &" ".repeat(pad);
+            }
+            s += "  ";
+        }
+        s.trim_end().to_string() + "\n"
+    };
+    let mut out = line(&header);
+    for row in &cells {
+        out += &line(row);
+    }
+    out
+}
+
+fn json_value(x: Option<f64>) -> serde_json::Value {
+    match x {
+        Some(v) if v.is_finite() => json!(v),
+        Some(v) => json!(v.to_string()),
+        None => serde_json::Value::Null,
+    }
+}
+
+/// The check as JSON: `{design, pass, phases_deg, limits: [{name, description, value, limit,
+/// bound, margin, unit, where, pass}]}`.
+pub fn json_report(loaded: &Loaded, ev: &Evaluation) -> Result<String, AppError> {
+    let limits: Vec<_> = ev
+        .rows
+        .iter()
+        .map(|r| {
+            json!({
+                "name": r.name,
+                "description": r.description,
+                "value": json_value(r.value),
+                "limit": r.limit,
+                "bound": match r.bound { Bound::Max => "max", Bound::Min => "min" },
+                "margin": json_value(r.margin()),
+                "unit": r.unit,
+                "where": r.at,
+                "pass": r.pass(),
+            })
+        })
+        .collect();
+    let v = json!({
+        "design": loaded.design_id(),
+        "pass": ev.rows.iter().all(LimitRow::pass),
+        "phases_deg": ev.settings.phases_deg,
+        "cam_angle_step_deg": ev.settings.options.step.to_degrees(),
+        "limits": limits,
+    });
+    to_json(&v).map_err(|e| AppError(format!("check JSON: {e}")))
+}
+
+/// Runs the check: prints the table (or JSON) and returns exit code 0 when every limit holds,
+/// 1 otherwise.
+///
+/// # Errors
+///
+/// Bad settings, a failed synthesis or solve (exit code 2 from the caller).
+pub fn run(loaded: &Loaded, json: bool) -> Result<ExitCode, AppError> {
+    let ev = evaluate(loaded, None)?;
+    let failed: Vec<&str> = ev
+        .rows
+        .iter()
+        .filter(|r| !r.pass())
+        .map(|r| r.name.as_str())
+        .collect();
+    if json {
+        println!("{}", json_report(loaded, &ev)?);
+    } else {
+        let phases = &ev.settings.phases_deg;
+        println!(
+            "{}: limits over phase {}..{} ({} phases), cam-angle step {}°",
+            loaded.design_id(),
+            deg(phases.first().copied().unwrap_or(0.0)),
+            deg(phases.last().copied().unwrap_or(0.0)),
+            phases.len(),
+            ev.settings.options.step.to_degrees()
+        );
+        print!("{}", text_table(&ev.rows));
+        if failed.is_empty() {
+            println!("all {} limits hold", ev.rows.len());
+        } else {
+            println!(
+                "{} of {} limits exceeded: {}",
+                failed.len(),
+                ev.rows.len(),
+                failed.join(", ")
+            );
+        }
+    }
+    Ok(if failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }

@@ -1,16 +1,701 @@
-//! `hvvt report`: the self-contained HTML report.
+//! `hvvt report`: the self-contained HTML report — the layout drawn to scale, the contours
+//! with curvature combs, the lift, velocity and acceleration families over the phase range,
+//! the paper's Figure 13, pressure angles, zero-lift integrity and the check table.
 
-use crate::app::AppError;
+use crate::app::{commit, AppError};
+use crate::check::{self, Evaluation, LimitRow};
 use crate::spec::Loaded;
+use hvvt_export::plot::{render_svg, Chart, LimitLine, Series};
+use hvvt_export::report::{Block, Report, Section};
+use hvvt_export::table::Outputs;
+use hvvt_geometry::{Point, Rot, Vec2};
+use hvvt_kinematics::analysis::{self, ContourCurvature};
+use std::fmt::Write as _;
 use std::path::Path;
-use std::process::ExitCode;
+use std::process::{Command, ExitCode};
 
-/// Writes the report.
+const W: u32 = 900;
+const H: u32 = 420;
+
+/// A named SVG of the report (also the PNG file name).
+struct Figure {
+    name: String,
+    svg: String,
+    width: u32,
+    height: u32,
+}
+
+fn plot(name: &str, chart: &Chart) -> Result<Figure, AppError> {
+    let svg = render_svg(chart, W, H).map_err(|e| AppError(format!("plot {name}: {e}")))?;
+    Ok(Figure {
+        name: name.into(),
+        svg,
+        width: W,
+        height: H,
+    })
+}
+
+fn phase_name(phase_deg: f64) -> String {
+    format!("φ = {phase_deg}°")
+}
+
+/// Writes the report (and with `png` the figures as PNG).
+///
+/// The layout is drawn at the middle phase of the range, at the cam angle of its maximum lift.
+///
+/// # Errors
+///
+/// Bad settings, a failed synthesis or solve, an unwritable output.
 pub fn run(
-    _loaded: &Loaded,
-    _phase: Option<&str>,
-    _output: &Path,
-    _png: Option<&Path>,
+    loaded: &Loaded,
+    phase: Option<&str>,
+    output: &Path,
+    png: Option<&Path>,
 ) -> Result<ExitCode, AppError> {
-    Err(AppError("hvvt report is not implemented yet".into()))
+    let ev = check::evaluate(loaded, phase)?;
+    let lim = &loaded.spec.limits;
+    let mut report = Report::new(format!(
+        "hvvt report — {} {}",
+        loaded.design_id(),
+        loaded.spec.design.name
+    ));
+    let mut figures: Vec<Figure> = Vec::new();
+    let failed: Vec<&LimitRow> = ev.rows.iter().filter(|r| !r.pass()).collect();
+
+    // 1. Check table.
+    let (header, rows) = check::table_cells(&ev.rows);
+    let row_class = ev
+        .rows
+        .iter()
+        .map(|r| Some(if r.pass() { "pass" } else { "fail" }.to_string()))
+        .collect();
+    report.sections.push(Section {
+        heading: "Limits".into(),
+        blocks: vec![
+            Block::Paragraph(format!(
+                "Spec {}; phases {:?}° at a cam-angle step of {}°. {}",
+                loaded.path.display(),
+                ev.settings.phases_deg,
+                ev.settings.options.step.to_degrees(),
+                if failed.is_empty() {
+                    format!("All {} limits hold.", ev.rows.len())
+                } else {
+                    format!(
+                        "{} of {} limits are exceeded: {}.",
+                        failed.len(),
+                        ev.rows.len(),
+                        failed
+                            .iter()
+                            .map(|r| r.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                }
+            )),
+            Block::Table {
+                header,
+                rows,
+                row_class,
+            },
+        ],
+    });
+
+    // 2. Layout drawing.
+    let mid = ev.runs.len() / 2;
+    let (draw_phase, draw_theta) = ev.runs.get(mid).map_or((0.0, 0.0), |r| {
+        (r.phase, r.summary.max_lift_at_deg.to_radians())
+    });
+    let layout_svg = layout_drawing(&ev, draw_phase, draw_theta);
+    figures.push(Figure {
+        name: "layout".into(),
+        svg: layout_svg.clone(),
+        width: 800,
+        height: 800,
+    });
+    report.sections.push(Section {
+        heading: "Layout".into(),
+        blocks: vec![
+            Block::Paragraph(format!(
+                "To scale (millimetres, head frame, y up) at phase {:.1}° and cam angle {:.1}° (maximum lift of that phase): cam (blue) and eccentric (orange) contours, rollers, the lever (grey) through the cam- and eccentric-roller axles and along its working curve, the rocker (green) with roller and pad, the guide circle of G (dashed).",
+                draw_phase.to_degrees(),
+                draw_theta.to_degrees()
+            )),
+            Block::Svg(layout_svg),
+        ],
+    });
+
+    // 3. Contours and curvature.
+    let mut blocks = vec![Block::Paragraph(format!(
+        "Curvature combs: teeth along the outward normal, length proportional to the contour curvature (outward convex, inward concave). Signed radii, convex positive; undercut where 0 < ρ_pitch < roller radius; concave contour radii must exceed wire radius + spark gap = {} mm.{}",
+        lim.wire_radius + lim.spark_gap,
+        if ev.design.working.corner > 1e-9 {
+            format!(
+                " The working curve has a {:.3}° corner at the transition from the zero-lift arc to the lift area (linear transfer law).",
+                ev.design.working.corner.to_degrees()
+            )
+        } else {
+            String::new()
+        }
+    ))];
+    for c in &ev.curvature {
+        let svg = comb_drawing(c);
+        figures.push(Figure {
+            name: format!("comb-{}", c.part.replace(' ', "-")),
+            svg: svg.clone(),
+            width: 600,
+            height: 600,
+        });
+        blocks.push(Block::Svg(svg));
+    }
+    let mut by_angle = Chart::new(
+        "Contour radius of curvature against disk angle",
+        "disk angle [deg]",
+        "contour radius of curvature [mm] (convex +)",
+    );
+    let mut by_length = Chart::new(
+        "Contour radius of curvature against arc length",
+        "arc length along the contour [mm]",
+        "contour radius of curvature [mm] (convex +)",
+    );
+    for c in &ev.curvature {
+        let clip = |v: f64| if v.abs() < 1e3 { v } else { f64::NAN };
+        if c.part != "working curve" {
+            by_angle.series.push(Series::line(
+                c.part,
+                c.samples
+                    .iter()
+                    .map(|s| (s.param.to_degrees(), clip(s.contour_radius)))
+                    .collect(),
+            ));
+        }
+        by_length.series.push(Series::line(
+            c.part,
+            c.samples
+                .iter()
+                .map(|s| (s.arc_length, clip(s.contour_radius)))
+                .collect(),
+        ));
+    }
+    for ch in [&mut by_angle, &mut by_length] {
+        ch.y_range = Some((-60.0, 120.0));
+        ch.limits.push(LimitLine::horizontal(
+            format!("undercut margin {} mm", lim.undercut_margin),
+            lim.undercut_margin,
+        ));
+        ch.limits.push(LimitLine::horizontal(
+            format!("concave: −{} mm", lim.wire_radius + lim.spark_gap),
+            -(lim.wire_radius + lim.spark_gap),
+        ));
+    }
+    for (name, ch) in [
+        ("curvature-angle", &by_angle),
+        ("curvature-length", &by_length),
+    ] {
+        let f = plot(name, ch)?;
+        blocks.push(Block::Svg(f.svg.clone()));
+        figures.push(f);
+    }
+    report.sections.push(Section {
+        heading: "Contours and curvature".into(),
+        blocks,
+    });
+
+    // 4. Lift families.
+    let mut blocks = Vec::new();
+    let fam = |title: &str, y: &str, f: &dyn Fn(&hvvt_kinematics::Run, usize) -> f64| {
+        let mut ch = Chart::new(title, "cam angle [deg]", y);
+        for r in &ev.runs {
+            ch.series.push(Series::line(
+                phase_name(r.summary.phase_deg),
+                (0..r.lift.len())
+                    .map(|i| (r.cam_angle[i].to_degrees(), f(r, i)))
+                    .collect(),
+            ));
+        }
+        ch
+    };
+    let lift = fam(
+        "Valve lift over the phase range",
+        "valve lift [mm]",
+        &|r, i| r.lift[i],
+    );
+    let vel = fam(
+        "Valve velocity over the phase range",
+        "valve velocity [mm/rad]",
+        &|r, i| r.velocity[i],
+    );
+    let mut acc = fam(
+        "Valve acceleration over the phase range",
+        "valve acceleration [mm/rad²]",
+        &|r, i| r.acceleration[i],
+    );
+    acc.limits.push(LimitLine::horizontal(
+        format!("a_max = {} mm/rad²", lim.acc_max),
+        lim.acc_max,
+    ));
+    acc.limits.push(LimitLine::horizontal(
+        format!("a_min = {} mm/rad²", lim.acc_min),
+        lim.acc_min,
+    ));
+    let mut lift = lift;
+    lift.limits.push(LimitLine::horizontal(
+        format!("threshold {} mm", ev.settings.options.threshold),
+        ev.settings.options.threshold,
+    ));
+    for (name, ch) in [("lift", &lift), ("velocity", &vel), ("acceleration", &acc)] {
+        let f = plot(name, ch)?;
+        blocks.push(Block::Svg(f.svg.clone()));
+        figures.push(f);
+    }
+    blocks.push(Block::Pre(crate::app::summary_table(
+        &ev.runs.iter().map(|r| r.summary).collect::<Vec<_>>(),
+        ev.settings.options.threshold,
+    )));
+    report.sections.push(Section {
+        heading: "Lift, velocity and acceleration families".into(),
+        blocks,
+    });
+
+    // 5. Figure 13.
+    let mut f13a = Chart::new(
+        format!(
+            "Maximum lift against duration at {} mm",
+            ev.settings.options.threshold
+        ),
+        format!("duration at {} mm [degCA]", ev.settings.options.threshold),
+        "maximum valve lift [mm]",
+    );
+    f13a.series.push(Series::line(
+        "HVVT over phase",
+        ev.runs
+            .iter()
+            .map(|r| (r.summary.duration_degca, r.summary.max_lift))
+            .collect(),
+    ));
+    let mut f13b = Chart::new(
+        "Closing acceleration against maximum lift",
+        "maximum valve lift [mm]",
+        "closing acceleration [mm/rad²]",
+    );
+    f13b.series.push(Series::markers(
+        "HVVT over phase",
+        ev.runs
+            .iter()
+            .filter_map(|r| analysis::closing_acceleration(r).map(|(a, _)| (r.summary.max_lift, a)))
+            .collect(),
+    ));
+    f13b.limits.push(LimitLine::horizontal(
+        format!("a_max = {} mm/rad²", lim.acc_max),
+        lim.acc_max,
+    ));
+    let mut blocks = vec![Block::Paragraph(
+        "The paper's Figure 13: how the phase trades maximum lift, duration and closing acceleration (the largest acceleration from the maximum lift until the valve seats).".into(),
+    )];
+    for (name, ch) in [
+        ("fig13-lift-duration", &f13a),
+        ("fig13-closing-acceleration", &f13b),
+    ] {
+        let f = plot(name, ch)?;
+        blocks.push(Block::Svg(f.svg.clone()));
+        figures.push(f);
+    }
+    report.sections.push(Section {
+        heading: "Maximum lift, duration and closing acceleration (Figure 13)".into(),
+        blocks,
+    });
+
+    // 6. Pressure angles.
+    let mut blocks = vec![Block::Paragraph(
+        "Angle between the contact normal and the direction the roller centre can move: cam roller against the guide, eccentric roller against its circle about the cam-roller axle, rocker roller against its circle about the rocker pivot.".into(),
+    )];
+    type Pick = fn(&analysis::PressureAngles) -> f64;
+    let contacts: [(&str, &str, Pick, f64); 3] = [
+        (
+            "cam roller",
+            "pressure-cam",
+            |p| p.cam,
+            lim.pressure_angle_cam,
+        ),
+        (
+            "eccentric roller",
+            "pressure-eccentric",
+            |p| p.eccentric,
+            lim.pressure_angle_eccentric,
+        ),
+        (
+            "rocker roller",
+            "pressure-rocker",
+            |p| p.rocker,
+            lim.pressure_angle_rocker,
+        ),
+    ];
+    for (what, name, pick, limit) in contacts {
+        let mut ch = Chart::new(
+            format!("Pressure angle at the {what}"),
+            "cam angle [deg]",
+            "pressure angle [deg]",
+        );
+        for s in &ev.sweeps {
+            ch.series.push(Series::line(
+                phase_name(s.phase.to_degrees()),
+                s.cam_angle
+                    .iter()
+                    .zip(&s.pressure)
+                    .map(|(&t, p)| (t.to_degrees(), pick(p).to_degrees()))
+                    .collect(),
+            ));
+        }
+        ch.limits
+            .push(LimitLine::horizontal(format!("limit {limit}°"), limit));
+        let f = plot(name, &ch)?;
+        blocks.push(Block::Svg(f.svg.clone()));
+        figures.push(f);
+    }
+    report.sections.push(Section {
+        heading: "Pressure angles".into(),
+        blocks,
+    });
+
+    // 7. Zero-lift integrity.
+    let mut ch = Chart::new(
+        "Unwanted lift outside the intended event",
+        "phase [deg]",
+        "largest unwanted lift [mm]",
+    );
+    ch.series.push(Series::markers(
+        "unwanted lift",
+        ev.runs
+            .iter()
+            .map(|r| {
+                (
+                    r.summary.phase_deg,
+                    r.summary.unwanted_lift.unwrap_or(f64::NAN),
+                )
+            })
+            .collect(),
+    ));
+    ch.limits.push(LimitLine::horizontal(
+        format!("limit {} mm", lim.unwanted_lift),
+        lim.unwanted_lift,
+    ));
+    let f = plot("zero-lift", &ch)?;
+    report.sections.push(Section {
+        heading: "Zero-lift integrity".into(),
+        blocks: vec![
+            Block::Paragraph("Lift outside the event window (from the cam's opening flank to the eccentric's closing flank shifted by the phase): where the flanks overlap both disks can be half up and the valve lifts when it should not.".into()),
+            Block::Svg(f.svg.clone()),
+        ],
+    });
+    figures.push(f);
+    report.sections.push(Section {
+        heading: "Not checked".into(),
+        blocks: vec![Block::Paragraph(
+            "Clearance between the disks and the lever and rocker bodies is not checked: the spec gives no part outlines.".into(),
+        )],
+    });
+
+    let mut out = Outputs::new();
+    out.add(output, report.to_html());
+    if let Some(dir) = png {
+        for f in &figures {
+            out.add(dir.join(format!("{}.svg", f.name)), f.svg.clone());
+        }
+    }
+    commit(out)?;
+    println!("wrote {}", output.display());
+    if let Some(dir) = png {
+        write_pngs(dir, &figures)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Screenshots each figure's SVG (already written to `dir`) with headless Chromium.
+fn write_pngs(dir: &Path, figures: &[Figure]) -> Result<(), AppError> {
+    let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
+    if !Path::new(&chromium).exists() {
+        eprintln!(
+            "note: no PNGs: {chromium} not found (install Debian's chromium, or set CHROMIUM); the SVGs are in {}",
+            dir.display()
+        );
+        return Ok(());
+    }
+    let profile = tempfile::tempdir().map_err(|e| AppError(format!("temporary profile: {e}")))?;
+    let abs =
+        std::fs::canonicalize(dir).map_err(|e| AppError(format!("{}: {e}", dir.display())))?;
+    for f in figures {
+        let svg = abs.join(format!("{}.svg", f.name));
+        let png = abs.join(format!("{}.png", f.name));
+        let status = Command::new(&chromium)
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--hide-scrollbars",
+                "--no-first-run",
+                "--disable-background-networking",
+            ])
+            .arg(format!("--user-data-dir={}", profile.path().display()))
+            .arg(format!("--window-size={},{}", f.width, f.height))
+            .arg(format!("--screenshot={}", png.display()))
+            .arg(format!("file://{}", svg.display()))
+            .output()
+            .map_err(|e| AppError(format!("{chromium}: {e}")))?;
+        if !status.status.success() || !png.exists() {
+            return Err(AppError(format!(
+                "{chromium} could not render {}: {}",
+                svg.display(),
+                String::from_utf8_lossy(&status.stderr)
+                    .lines()
+                    .last()
+                    .unwrap_or("")
+            )));
+        }
+    }
+    println!("wrote {} PNGs to {}", figures.len(), dir.display());
+    Ok(())
+}
+
+/// An SVG in millimetres with y up: a `viewBox` around `pts` and a flipped group.
+fn svg_frame(pts: &[Point], class: &str, width: u32, body: &str, labels: &str) -> String {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for p in pts.iter().filter(|p| p.is_finite()) {
+        x0 = x0.min(p.x);
+        y0 = y0.min(p.y);
+        x1 = x1.max(p.x);
+        y1 = y1.max(p.y);
+    }
+    if !(x1 > x0 && y1 > y0) {
+        (x0, y0, x1, y1) = (-1.0, -1.0, 1.0, 1.0);
+    }
+    let m = 0.06 * (x1 - x0).max(y1 - y0);
+    let (w, h) = (x1 - x0 + 2.0 * m, y1 - y0 + 2.0 * m);
+    let height = (f64::from(width) * h / w).round() as u32;
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"{class}\" width=\"{width}\" height=\"{height}\" viewBox=\"{:.3} {:.3} {:.3} {:.3}\" font-family=\"sans-serif\">\n<rect x=\"{:.3}\" y=\"{:.3}\" width=\"{w:.3}\" height=\"{h:.3}\" fill=\"white\"/>\n<g transform=\"scale(1,-1)\" fill=\"none\" stroke-linejoin=\"round\">\n{body}</g>\n{labels}</svg>\n",
+        x0 - m,
+        -(y1 + m),
+        w,
+        h,
+        x0 - m,
+        -(y1 + m)
+    )
+}
+
+fn polyline(pts: &[Point], attrs: &str, closed: bool) -> String {
+    let mut s = String::new();
+    for p in pts.iter().filter(|p| p.is_finite()) {
+        let _ = write!(s, "{:.4},{:.4} ", p.x, p.y);
+    }
+    let tag = if closed { "polygon" } else { "polyline" };
+    format!("<{tag} points=\"{}\" {attrs}/>\n", s.trim_end())
+}
+
+fn circle(c: Point, r: f64, attrs: &str) -> String {
+    format!(
+        "<circle cx=\"{:.4}\" cy=\"{:.4}\" r=\"{:.4}\" {attrs}/>\n",
+        c.x, c.y, r
+    )
+}
+
+fn label(p: Point, text: &str, size: f64) -> String {
+    format!(
+        "<text x=\"{:.3}\" y=\"{:.3}\" font-size=\"{size:.2}\" fill=\"#333\">{text}</text>\n",
+        p.x, -p.y
+    )
+}
+
+/// The mechanism to scale at cam angle `theta` and phase `phase` (radians).
+fn layout_drawing(ev: &Evaluation, phase: f64, theta: f64) -> String {
+    let mech = &ev.mech;
+    let l = &mech.layout;
+    let d = &ev.design;
+    // Solve with continuation from the reference configuration up to θ.
+    let mut hint = mech.reference_hint();
+    let steps = (theta / 0.5f64.to_radians()).ceil().max(1.0) as usize;
+    let mut state = None;
+    for k in 0..=steps {
+        let t = theta * k as f64 / steps as f64;
+        match mech.solve(t, phase, &mut hint) {
+            Ok(s) => state = Some(s),
+            Err(_) => {
+                state = None;
+                break;
+            }
+        }
+    }
+    let disk = |p: &hvvt_synthesis::DiskProfile, center: Point, turn: f64| -> Vec<Point> {
+        let mut pts: Vec<_> = p.samples.iter().map(|s| s.psi).collect();
+        pts.sort_by(f64::total_cmp);
+        pts.iter()
+            .map(|&psi| center + p.contour_point(psi).to_vec2().rotate(turn))
+            .collect()
+    };
+    let turn_c = l.cam.sense.sign() * theta;
+    let turn_e = l.eccentric.sense.sign() * (theta + phase);
+    let cam = disk(&d.cam, l.cam.center, turn_c);
+    let ecc = disk(&d.eccentric, l.eccentric.center, turn_e);
+    let mut body = String::new();
+    let mut labels = String::new();
+    let mut all: Vec<Point> = cam.iter().chain(ecc.iter()).copied().collect();
+    body += &circle(
+        l.guide.center,
+        l.guide.radius,
+        "stroke=\"#999\" stroke-width=\"0.25\" stroke-dasharray=\"2 1.5\"",
+    );
+    body += &polyline(
+        &cam,
+        "fill=\"#dbe9f6\" stroke=\"#1f77b4\" stroke-width=\"0.4\"",
+        true,
+    );
+    body += &polyline(
+        &ecc,
+        "fill=\"#fde4cc\" stroke=\"#ff7f0e\" stroke-width=\"0.4\"",
+        true,
+    );
+    for c in [l.cam.center, l.eccentric.center, l.rocker.pivot] {
+        body += &circle(c, 0.8, "fill=\"#333\" stroke=\"none\"");
+    }
+    labels += &label(l.cam.center + Vec2::new(1.5, 1.5), "C", 3.0);
+    labels += &label(l.eccentric.center + Vec2::new(1.5, 1.5), "E", 3.0);
+    labels += &label(l.rocker.pivot + Vec2::new(1.5, -4.0), "A", 3.0);
+    match state {
+        Some(s) => {
+            let wc: Vec<Point> = ev.curvature[2]
+                .samples
+                .iter()
+                .map(|x| s.pose.apply(x.contour))
+                .collect();
+            let mut lever = vec![s.p1, s.p2];
+            lever.extend(wc.iter().rev().copied());
+            body += &polyline(
+                &lever,
+                "fill=\"#e6e6e6\" fill-opacity=\"0.8\" stroke=\"#555\" stroke-width=\"0.4\"",
+                true,
+            );
+            body += &polyline(&wc, "stroke=\"#111\" stroke-width=\"0.6\"", false);
+            all.extend(wc);
+            let rot = s.contact.rot;
+            let p3 = l.rocker_roller_at(rot);
+            let q = l.rocker.pivot + rot.apply(l.rocker.pad_center - l.rocker.pivot);
+            body += &polyline(
+                &[l.rocker.pivot, p3, q, l.rocker.pivot],
+                "fill=\"#d8f0d8\" stroke=\"#2ca02c\" stroke-width=\"0.5\"",
+                true,
+            );
+            body += &circle(
+                q,
+                l.rocker.pad_radius,
+                "stroke=\"#2ca02c\" stroke-width=\"0.3\"",
+            );
+            for (c, r) in [
+                (s.p1, l.cam.roller_radius),
+                (s.p2, l.eccentric.roller_radius),
+                (p3, l.rocker.roller_radius),
+            ] {
+                body += &circle(
+                    c,
+                    r,
+                    "fill=\"#fff\" fill-opacity=\"0.6\" stroke=\"#222\" stroke-width=\"0.35\"",
+                );
+                body += &circle(c, 0.6, "fill=\"#222\" stroke=\"none\"");
+            }
+            // Valve: its tip below the pad, opening along u.
+            let u = l.valve_direction;
+            let tip = q + u * l.rocker.pad_radius;
+            body += &polyline(
+                &[tip, tip + u * 25.0],
+                "stroke=\"#8c564b\" stroke-width=\"2\"",
+                false,
+            );
+            labels += &label(s.p1 + Vec2::new(1.5, 1.5), "P1 = G", 3.0);
+            labels += &label(s.p2 + Vec2::new(1.5, 1.5), "P2", 3.0);
+            labels += &label(p3 + Vec2::new(1.5, 1.5), "P3", 3.0);
+            labels += &label(
+                l.rocker.pivot + Vec2::new(-10.0, -12.0),
+                &format!(
+                    "valve lift {:.3} mm, rocker {:.2}°",
+                    s.contact.lift,
+                    Rot::angle(rot).to_degrees()
+                ),
+                3.0,
+            );
+            all.extend([q + Vec2::new(0.0, -l.rocker.pad_radius), tip + u * 25.0]);
+            all.extend([l.rocker.pivot + Vec2::new(-12.0, -14.0)]);
+        }
+        None => {
+            labels += &label(l.cam.center, "the mechanism could not be solved here", 3.0);
+        }
+    }
+    all.extend([
+        l.guide.center + Vec2::new(l.guide.radius, l.guide.radius),
+        l.guide.center - Vec2::new(l.guide.radius, l.guide.radius),
+        l.rocker.pivot,
+    ]);
+    svg_frame(&all, "hvvt-layout", 800, &body, &labels)
+}
+
+/// A part's contour with its curvature comb, in the part frame.
+fn comb_drawing(c: &ContourCurvature) -> String {
+    let pts: Vec<Point> = c.samples.iter().map(|s| s.contour).collect();
+    let size = {
+        let (mut lo, mut hi) = (
+            Point::new(f64::MAX, f64::MAX),
+            Point::new(f64::MIN, f64::MIN),
+        );
+        for p in &pts {
+            lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        (hi.x - lo.x).max(hi.y - lo.y)
+    };
+    // Scale by the 95th percentile of |κ|, so one sharp spot does not flatten the comb.
+    let mut k: Vec<f64> = c
+        .samples
+        .iter()
+        .map(|s| s.contour_curvature().abs())
+        .filter(|x| x.is_finite())
+        .collect();
+    k.sort_by(f64::total_cmp);
+    let k95 = k
+        .get((k.len() as f64 * 0.95) as usize)
+        .copied()
+        .unwrap_or(0.0);
+    let scale = if k95 > 0.0 { 0.2 * size / k95 } else { 0.0 };
+    let stride = (c.samples.len() / 240).max(1);
+    let mut body = String::new();
+    let mut tips = Vec::new();
+    let mut teeth = String::new();
+    for s in c.samples.iter().step_by(stride) {
+        let len = (s.contour_curvature() * scale).clamp(-0.5 * size, 0.5 * size);
+        let tip = s.contour + s.normal * len;
+        tips.push(tip);
+        teeth += &format!(
+            "M{:.3},{:.3}L{:.3},{:.3}",
+            s.contour.x, s.contour.y, tip.x, tip.y
+        );
+    }
+    body += &format!("<path d=\"{teeth}\" stroke=\"#9467bd\" stroke-width=\"0.15\"/>\n");
+    body += &polyline(&tips, "stroke=\"#9467bd\" stroke-width=\"0.25\"", false);
+    body += &polyline(&pts, "stroke=\"#111\" stroke-width=\"0.4\"", false);
+    let min_convex = c.min_convex_pitch_radius().map_or("-".into(), |(v, _)| {
+        format!("{:.3} mm", v - c.roller_radius)
+    });
+    let min_concave = c
+        .min_concave_contour_radius()
+        .map_or("none".into(), |(v, _)| format!("{v:.3} mm"));
+    let mut all = pts.clone();
+    all.extend(tips);
+    let top = all.iter().fold(f64::MIN, |m, p| m.max(p.y));
+    let left = all.iter().fold(f64::MAX, |m, p| m.min(p.x));
+    let fs = 0.035 * size;
+    let labels = label(
+        Point::new(left, top + 0.5 * fs),
+        &format!(
+            "{}: min convex contour radius {min_convex}, min concave {min_concave}",
+            c.part
+        ),
+        fs,
+    );
+    all.push(Point::new(left, top + 1.5 * fs));
+    svg_frame(&all, "hvvt-comb", 600, &body, &labels)
 }

@@ -3,9 +3,11 @@
 // Tests fail loudly by design; the workspace lint against unwrap is for library code.
 #![allow(clippy::unwrap_used)]
 
+mod check;
 mod errors;
 mod pipeline;
 mod regression;
+mod report;
 
 use hvvt::spec::Loaded;
 use hvvt_kinematics::Mechanism;
