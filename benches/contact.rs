@@ -38,7 +38,8 @@ fn contact(c: &mut Criterion) {
         })
     });
     g.finish();
-    // The whole usable phase range at 1° × 0.1° cam: what `hvvt simulate --phase 60:140:1` computes.
+    // 81 phases at 1° × 0.1° cam (`hvvt simulate --phase 60:140:1`; wider than the usable range
+    // 85°..120°, kept at 81 runs so the figure compares with earlier measurements).
     let mut g = c.benchmark_group("phase_sweep");
     g.sample_size(10);
     let opts = RunOptions {

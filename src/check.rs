@@ -36,9 +36,10 @@ pub struct LimitsSpec {
     /// Smallest (most negative) valve acceleration allowed, mm/rad². Default −26, the limit the
     /// paper carries over from UniValve (valve-spring force).
     pub acc_min: f64,
-    /// Largest |jerk| allowed, mm/rad³. Default 5000: the motion laws of DESIGN §7 at the
-    /// reference's 60° flanks and 9 mm stay below 500; a step in acceleration, velocity or lift
-    /// at the 0.1° step gives a spike far above 5000.
+    /// Largest |jerk| allowed, mm/rad³. Default 1000: the motion laws of DESIGN §7 at 9 mm
+    /// stay below 500 down to 60° flanks (4-5-6-7: 411; the reference's 93°: 110); a step in
+    /// acceleration, velocity or lift shows at the 0.1° step as a spike above it (a closing
+    /// that overlaps the other disk's flank by 13° leaves a 2 mm/rad² step: 1177).
     pub jerk_max: f64,
     /// Largest valve lift allowed outside the intended event, mm. Default 0.01.
     pub unwanted_lift: f64,
@@ -73,7 +74,7 @@ impl Default for LimitsSpec {
         LimitsSpec {
             acc_max: 70.0,
             acc_min: -26.0,
-            jerk_max: 5000.0,
+            jerk_max: 1000.0,
             unwanted_lift: 0.01,
             undercut_margin: 0.0,
             wire_radius: 0.125,

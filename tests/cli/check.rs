@@ -1,6 +1,5 @@
 //! `hvvt check`: every fixture built to violate a limit makes it exit 1 and name that limit;
-//! the passing fixture exits 0. (The reference profile itself fails acc_min and the pressure
-//! angles: see tests/fixtures/check-pass.toml for the design that passes.)
+//! the reference profile passes every default limit.
 
 use crate::{hvvt, profile, root};
 
@@ -24,14 +23,31 @@ fn failing(out: &std::process::Output) -> Vec<String> {
 }
 
 #[test]
-fn passing_fixture_exits_zero() {
-    let out = hvvt(&["check", &fixture("check-pass.toml")]);
+fn reference_profile_passes_every_limit() {
+    let spec = profile("opening-duration.toml");
+    let out = hvvt(&["check", spec.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{text}");
     assert!(text.contains("all 13 limits hold"), "{text}");
-    let json = hvvt(&["check", &fixture("check-pass.toml"), "--json"]);
+    let json = hvvt(&["check", spec.to_str().unwrap(), "--json"]);
     assert_eq!(json.status.code(), Some(0));
     assert!(failing(&json).is_empty());
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(v["phases_deg"].as_array().unwrap().len(), 8);
+    // The binding limit of the reference is acc_min: 93° 4-5-6-7 flanks, 9 mm · 7.5132 / β².
+    let beta = 93f64.to_radians();
+    let want = -9.0 * 84.0 * 5f64.sqrt() / 25.0 / (beta * beta);
+    let acc_min = v["limits"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["name"] == "acc_min")
+        .unwrap();
+    assert!(
+        (acc_min["value"].as_f64().unwrap() - want).abs() < 0.01 * want.abs(),
+        "{acc_min}"
+    );
+    assert!(acc_min["where"].as_str().unwrap().contains("phase"));
 }
 
 #[test]
@@ -58,26 +74,4 @@ fn each_violating_fixture_names_its_limit() {
         assert_eq!(json.status.code(), Some(1), "{file}");
         assert!(failing(&json).iter().any(|n| n == limit), "{file}");
     }
-}
-
-#[test]
-fn reference_profile_reports_what_it_fails() {
-    // Honest state of the reference: symmetric 60° 4-5-6-7 flanks give −61.7 mm/rad² against
-    // the −26 limit, and its layout's pressure angles exceed the default limits.
-    let out = hvvt(&[
-        "check",
-        profile("opening-duration.toml").to_str().unwrap(),
-        "--json",
-    ]);
-    assert_eq!(out.status.code(), Some(1));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let acc_min = v["limits"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|l| l["name"] == "acc_min")
-        .unwrap();
-    assert!((acc_min["value"].as_f64().unwrap() + 61.66).abs() < 0.05);
-    assert!(acc_min["where"].as_str().unwrap().contains("phase"));
-    assert_eq!(v["phases_deg"].as_array().unwrap().len(), 9);
 }

@@ -107,7 +107,7 @@ fn segment_errors_name_the_segment() {
     let out = d.path().join("out");
     let spec = variant(
         d.path(),
-        "{ kind = \"plateau\", duration = 140.0 }",
+        "{ kind = \"plateau\", duration = 120.0 }",
         "{ kind = \"plateau\", duration = 130.0 }",
     );
     fails_cleanly(

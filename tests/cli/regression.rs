@@ -9,7 +9,7 @@ fn simulate_json_has_the_documented_shape_and_figures() {
         "simulate",
         profile("opening-duration.toml").to_str().unwrap(),
         "--phase",
-        "60:140:40",
+        "90:120:15",
         "-o",
         d.path().to_str().unwrap(),
         "--json",
@@ -19,7 +19,7 @@ fn simulate_json_has_the_documented_shape_and_figures() {
     let phases = v["phases"].as_array().unwrap();
     assert_eq!(phases.len(), 3);
     for (p, want_phase, want_duration) in
-        [(0, 60.0, 352.005), (1, 100.0, 272.005), (2, 140.0, 192.005)]
+        [(0, 90.0, 357.607), (1, 105.0, 327.607), (2, 120.0, 297.607)]
     {
         let x = &phases[p];
         assert_eq!(x["phase_deg"].as_f64().unwrap(), want_phase);
@@ -37,7 +37,7 @@ fn simulate_json_has_the_documented_shape_and_figures() {
         }
     }
     // One CSV per phase with the documented columns.
-    let csv = std::fs::read_to_string(d.path().join("lift_phase_100.0.csv")).unwrap();
+    let csv = std::fs::read_to_string(d.path().join("lift_phase_105.0.csv")).unwrap();
     assert!(csv.starts_with("cam_angle_deg,crank_angle_deg,lift_mm,velocity_mm_per_rad,acceleration_mm_per_rad2,jerk_mm_per_rad3\n"));
     assert_eq!(csv.lines().count(), 3601);
 }
@@ -56,8 +56,8 @@ fn demo_writes_every_output() {
         "eccentric_input.csv",
         "layout.json",
         "summary.json",
-        "lift_phase_60.0.csv",
-        "lift_phase_140.0.csv",
+        "lift_phase_85.0.csv",
+        "lift_phase_120.0.csv",
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
@@ -65,7 +65,7 @@ fn demo_writes_every_output() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("layout.json")).unwrap()).unwrap();
     assert_eq!(layout["conventions"]["phase"], "theta_e = theta + phase");
     let h2 = layout["eccentric"]["max_lift_mm"].as_f64().unwrap();
-    assert!((h2 - 4.594_187_66).abs() < 1e-6, "H2 = {h2}");
+    assert!((h2 - 4.334_130_94).abs() < 1e-6, "H2 = {h2}");
     // No temporary files are left behind.
     for e in std::fs::read_dir(&dir).unwrap() {
         let n = e.unwrap().file_name();

@@ -71,11 +71,15 @@ where
 ///
 /// # Tolerance
 ///
-/// Converged when the bracket is narrower than `x_tol` or `|f(x)| <= f_tol`.
+/// Converged when the bracket is narrower than `x_tol` or `|f(x)| <= f_tol`. An end where
+/// `|f| <= f_tol` is itself a root by that test and is returned as it is: a root that sits on
+/// the end of its bracket (e.g. a lift reached exactly at the top of its range) must not fail
+/// because rounding left `f` a few ulps on the wrong side.
 ///
 /// # Errors
 ///
-/// [`GeometryError::NotBracketed`] when the ends have the same sign,
+/// [`GeometryError::NotBracketed`] when the ends have the same sign (and neither is within
+/// `f_tol` of zero),
 /// [`GeometryError::NoConvergence`] after `max_iter` iterations.
 pub fn bracketed<F>(
     mut f: F,
@@ -91,17 +95,17 @@ where
     let (mut lo, mut hi) = (a.min(b), a.max(b));
     let (mut flo, _) = f(lo);
     let (fhi, _) = f(hi);
-    if flo == 0.0 {
+    if flo.abs() <= f_tol {
         return Ok(Root {
             x: lo,
-            residual: 0.0,
+            residual: flo,
             iterations: 0,
         });
     }
-    if fhi == 0.0 {
+    if fhi.abs() <= f_tol {
         return Ok(Root {
             x: hi,
-            residual: 0.0,
+            residual: fhi,
             iterations: 0,
         });
     }
@@ -170,6 +174,16 @@ mod tests {
             e,
             GeometryError::NoConvergence { iterations: 20, .. }
         ));
+    }
+
+    #[test]
+    fn bracketed_accepts_a_root_on_the_end_within_f_tol() {
+        // f(2) = -1e-15: rounding put the end root on the wrong side of zero.
+        let r = bracketed(|x| (x - 2.0 - 1e-15, 1.0), 0.0, 2.0, 1e-15, 1e-11, 50).unwrap();
+        assert_eq!((r.x, r.iterations), (2.0, 0));
+        assert!(r.residual.abs() <= 1e-11);
+        // Outside f_tol the same bracket is refused.
+        assert!(bracketed(|x| (x - 2.5, 1.0), 0.0, 2.0, 1e-15, 1e-11, 50).is_err());
     }
 
     #[test]
