@@ -8,6 +8,7 @@ mod errors;
 mod pipeline;
 mod regression;
 mod report;
+mod strategies;
 
 use hvvt::spec::Loaded;
 use hvvt_kinematics::Mechanism;
