@@ -65,18 +65,22 @@ pub fn run() -> Result<ExitCode, AppError> {
             let mech = Mechanism::from_design(&design);
             let runs = simulate(&design, &mech, &settings)?;
             let mut out = Outputs::new();
+            let sweep = Sweep::of(&loaded);
             for r in &runs {
                 out.add(
-                    output.join(phase_file_name(r.summary.phase_deg)),
+                    output.join(sweep.file_name(r.summary.phase_deg)),
                     run_table(r).to_csv(),
                 );
             }
             commit(out)?;
             let summaries: Vec<Summary> = runs.iter().map(|r| r.summary).collect();
             if json {
-                println!("{}", summary_json(&summaries));
+                println!("{}", summary_json_for(&summaries, sweep));
             } else {
-                print!("{}", summary_table(&summaries, settings.options.threshold));
+                print!(
+                    "{}",
+                    summary_table_for(&summaries, settings.options.threshold, sweep)
+                );
             }
         }
         Command::Export {
@@ -109,6 +113,15 @@ pub fn run() -> Result<ExitCode, AppError> {
         } => {
             let loaded = Loaded::read(&spec)?;
             return crate::report::run(&loaded, phase.as_deref(), &output, png.as_deref());
+        }
+        Command::Compare {
+            a,
+            b,
+            output,
+            json,
+            at_lift,
+        } => {
+            return crate::compare::run(&a, &b, &output, json, at_lift);
         }
         Command::Demo { output } => {
             let loaded = Loaded::parse(
@@ -160,11 +173,24 @@ fn report_synthesis(design: &Design) {
     for d in &design.derivations {
         match d.given {
             Some(g) => eprintln!(
-                "{} = {:.6} mm (given {:.6}, checked within {:e} mm)",
-                d.field, d.value, g, d.tolerance
+                "{} = {:.6} {u} (given {:.6}, checked within {:e} {u})",
+                d.field,
+                d.value,
+                g,
+                d.tolerance,
+                u = d.unit
             ),
-            None => eprintln!("{} = {:.6} mm (derived)", d.field, d.value),
+            None => eprintln!("{} = {:.6} {} (derived)", d.field, d.value, d.unit),
         }
+    }
+    if let Some(se) = &design.layout.static_eccentric {
+        eprintln!(
+            "static eccentric: circle radius {:.6} mm, eccentricity {:.6} mm, control range {:.3}°..{:.3}° (0° = full lift)",
+            se.radius,
+            se.eccentricity(),
+            se.control.0.to_degrees(),
+            se.control.1.to_degrees()
+        );
     }
     if design.working.corner > 1e-9 {
         eprintln!(
@@ -215,8 +241,25 @@ impl SimSettings {
                 "--threshold / simulation.threshold: {threshold} mm must be a positive lift"
             )));
         }
+        let control = loaded.control_range();
         let phases_deg = match phase {
-            Some(p) => parse_phases(p).map_err(|e| AppError(format!("--phase {p}: {e}")))?,
+            Some(p) => parse_phases(p).map_err(|e| {
+                AppError(if loaded.is_static() {
+                    format!("--control {p}: {e}")
+                } else {
+                    format!("--phase {p}: {e}")
+                })
+            })?,
+            None if loaded.is_static() => match control {
+                Some(([a, b], st)) => range(a, b, st)
+                    .map_err(|e| AppError::from(loaded.error("eccentric.control", e)))?,
+                None => {
+                    return Err(AppError::from(loaded.error(
+                        "eccentric.control",
+                        "missing: the control-angle range [from, to], degrees",
+                    )))
+                }
+            },
             None => match sim.phase {
                 Some([a, b]) => range(a, b, sim.phase_step)
                     .map_err(|e| AppError::from(loaded.error("simulation.phase", e)))?,
@@ -292,6 +335,42 @@ fn phase_file_name(phase_deg: f64) -> String {
     format!("lift_phase_{phase_deg:.1}.csv")
 }
 
+/// What a design's family sweeps: the phase between the shafts (HVVT) or the control angle
+/// of a static eccentric (UniValve).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sweep {
+    /// The phase φ (θ_e = θ + φ).
+    Phase,
+    /// The control angle of a static eccentric (0 = full lift).
+    Control,
+}
+
+impl Sweep {
+    /// The sweep of a spec.
+    pub fn of(loaded: &Loaded) -> Sweep {
+        if loaded.is_static() {
+            Sweep::Control
+        } else {
+            Sweep::Phase
+        }
+    }
+
+    /// `"phase"` or `"control"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sweep::Phase => "phase",
+            Sweep::Control => "control",
+        }
+    }
+
+    fn file_name(self, deg: f64) -> String {
+        match self {
+            Sweep::Phase => phase_file_name(deg),
+            Sweep::Control => format!("lift_control_{deg:.1}.csv"),
+        }
+    }
+}
+
 fn run_table(r: &Run) -> Table {
     let mut t = Table::new(&[
         "cam_angle_deg",
@@ -315,11 +394,21 @@ fn run_table(r: &Run) -> Table {
 }
 
 fn summary_json(s: &[Summary]) -> String {
+    summary_json_for(s, Sweep::Phase)
+}
+
+/// The summary as JSON: `{"phases": [{"phase_deg": …, …}]}`, for a static eccentric
+/// `{"control_angles": [{"control_deg": …, …}]}`.
+fn summary_json_for(s: &[Summary], sweep: Sweep) -> String {
+    let (key, angle) = match sweep {
+        Sweep::Phase => ("phases", "phase_deg"),
+        Sweep::Control => ("control_angles", "control_deg"),
+    };
     let phases: Vec<_> = s
         .iter()
         .map(|x| {
             json!({
-                "phase_deg": x.phase_deg,
+                angle: x.phase_deg,
                 "max_lift_mm": x.max_lift,
                 "duration_degca": x.duration_degca,
                 "acc_max_mm_per_rad2": x.acc_max,
@@ -328,13 +417,22 @@ fn summary_json(s: &[Summary]) -> String {
             })
         })
         .collect();
-    to_json(&json!({ "phases": phases })).unwrap_or_default()
+    to_json(&json!({ key: phases })).unwrap_or_default()
 }
 
 pub(crate) fn summary_table(s: &[Summary], threshold: f64) -> String {
+    summary_table_for(s, threshold, Sweep::Phase)
+}
+
+/// The summary table; the first column is the phase or, for a static eccentric, the control
+/// angle.
+pub(crate) fn summary_table_for(s: &[Summary], threshold: f64, sweep: Sweep) -> String {
     let mut out = format!(
         "{:>9} {:>12} {:>16} {:>14} {:>14} {:>14}\n",
-        "phase°",
+        match sweep {
+            Sweep::Phase => "phase°",
+            Sweep::Control => "control°",
+        },
         "max lift mm",
         format!("dur@{threshold}mm degCA"),
         "a_max mm/rad²",
@@ -481,7 +579,7 @@ fn layout_json(loaded: &Loaded, design: &Design) -> Result<String, AppError> {
             "valve_lift": "v = (Q(alpha) - Q(0)) . u",
         },
         "cam": disk(&l.cam, &design.cam),
-        "eccentric": disk(&l.eccentric, &design.eccentric),
+        "eccentric": eccentric_json(design, disk(&l.eccentric, &design.eccentric)),
         "lever": {
             "cam_roller": pt(l.p1),
             "eccentric_roller": pt(l.p2),
@@ -505,9 +603,46 @@ fn layout_json(loaded: &Loaded, design: &Design) -> Result<String, AppError> {
             "corner_deg": wc.corner.to_degrees(),
             "lift_area_direction": if wc.direction > 0.0 { "ccw about G" } else { "cw about G" },
         },
-        "derived": design.derivations.iter().map(|d| json!({"field": d.field, "value_mm": d.value, "given_mm": d.given, "tolerance_mm": d.tolerance})).collect::<Vec<_>>(),
+        "derived": design.derivations.iter().map(|d| {
+            let (v, g, t) = if d.unit == "deg" {
+                ("value_deg", "given_deg", "tolerance_deg")
+            } else {
+                ("value_mm", "given_mm", "tolerance_mm")
+            };
+            json!({"field": d.field, v: d.value, g: d.given, t: d.tolerance})
+        }).collect::<Vec<_>>(),
     });
     to_json(&v).map_err(|e| AppError(format!("layout.json: {e}")))
+}
+
+/// The `eccentric` entry of layout.json: the disk, and for a static eccentric its circle,
+/// offset and control range (`base_radius_mm` is then the circle's lowest point about the
+/// shaft centre, `max_lift_mm` twice the eccentricity).
+fn eccentric_json(design: &Design, mut disk: serde_json::Value) -> serde_json::Value {
+    let l = &design.layout;
+    if let (Some(se), Some(obj)) = (&l.static_eccentric, disk.as_object_mut()) {
+        let m0 = l.eccentric.center + se.offset;
+        obj.insert("kind".into(), json!("static"));
+        obj.insert("circle_radius_mm".into(), json!(se.radius));
+        obj.insert(
+            "pitch_radius_mm".into(),
+            json!(se.radius + l.eccentric.roller_radius),
+        );
+        obj.insert("offset".into(), json!([se.offset.x, se.offset.y]));
+        obj.insert("eccentricity_mm".into(), json!(se.eccentricity()));
+        obj.insert("circle_center_at_control_0".into(), pt(m0));
+        obj.insert(
+            "control_deg".into(),
+            json!([se.control.0.to_degrees(), se.control.1.to_degrees()]),
+        );
+        obj.insert(
+            "control_angle".into(),
+            json!("measured in the eccentric's sense from the full-lift setting (0); the working curve is synthesised there"),
+        );
+    } else if let Some(obj) = disk.as_object_mut() {
+        obj.insert("kind".into(), json!("rotating"));
+    }
+    disk
 }
 
 fn synth_outputs(
@@ -528,10 +663,12 @@ fn synth_outputs(
         f("cam_input.csv"),
         input_table(&design.cam_lift, step).to_csv(),
     );
-    out.add(
-        f("eccentric_input.csv"),
-        input_table(&design.eccentric_lift, step).to_csv(),
-    );
+    if design.layout.static_eccentric.is_none() {
+        out.add(
+            f("eccentric_input.csv"),
+            input_table(&design.eccentric_lift, step).to_csv(),
+        );
+    }
     out.add(f("layout.json"), layout_json(loaded, design)?);
     let opts = ExportSettings::resolve(loaded, None, None, false)?;
     for line in export_outputs(loaded, design, dir, &opts, out)? {
@@ -611,14 +748,52 @@ fn export_outputs(
         let bore = bore.ok_or_else(|| {
             AppError::from(loaded.error(field, "missing: the bore of the disc drawing, mm"))
         })?;
-        let contour = Offset {
-            curve: &p.pitch,
-            distance: p.roller_radius,
+        let stat = match p.which {
+            hvvt_synthesis::Which::Eccentric => design.layout.static_eccentric,
+            hvvt_synthesis::Which::Cam => None,
         };
-        let path = fit_closed(&contour, tol)
-            .map_err(|e| AppError(format!("{name} contour arc fit: {e}")))?;
-        // Angle zero of the lift curve: where the roller sits at disk angle 0, seen from the shaft.
+        let path = match &stat {
+            // A static eccentric is a plain circle: two exact half-circle arcs.
+            Some(se) => circle_path(
+                hvvt_geometry::Point::new(se.offset.x, se.offset.y),
+                se.radius,
+            ),
+            None => {
+                let contour = Offset {
+                    curve: &p.pitch,
+                    distance: p.roller_radius,
+                };
+                fit_closed(&contour, tol)
+                    .map_err(|e| AppError(format!("{name} contour arc fit: {e}")))?
+            }
+        };
+        // Angle zero of the lift curve: where the roller sits at disk angle 0, seen from the shaft
+        // (a static eccentric: its high point, the offset direction at control angle 0).
         let zero = p.samples[0].psi;
+        let keyway_to_zero = (zero - std::f64::consts::FRAC_PI_2)
+            .to_degrees()
+            .rem_euclid(360.0);
+        let extra = match &stat {
+            Some(se) => vec![
+                format!(
+                    "STATIC ECCENTRIC: CIRCLE R {:.6} MM, ECCENTRICITY {:.6} MM",
+                    se.radius,
+                    se.eccentricity()
+                ),
+                format!(
+                    "HIGH POINT (CONTROL ANGLE 0 = FULL LIFT) AT {keyway_to_zero:.4} DEG CCW FROM THE KEYWAY CENTRELINE"
+                ),
+                format!("ROLLER RADIUS {} MM", p.roller_radius),
+            ],
+            None => vec![
+                format!("LIFT CURVE ZERO AT {keyway_to_zero:.4} DEG CCW FROM THE KEYWAY CENTRELINE"),
+                format!(
+                    "ROLLER RADIUS {} MM, MAX LIFT {:.6} MM",
+                    p.roller_radius,
+                    p.samples.iter().map(|s| s.lift).fold(0.0, f64::max)
+                ),
+            ],
+        };
         let notes = PartNotes {
             part: format!("{name} disc"),
             design_id: id.clone(),
@@ -627,19 +802,7 @@ fn export_outputs(
                 hvvt_synthesis::Sense::Ccw => Rotation::Ccw,
                 hvvt_synthesis::Sense::Cw => Rotation::Cw,
             }),
-            extra: vec![
-                format!(
-                    "LIFT CURVE ZERO AT {:.4} DEG CCW FROM THE KEYWAY CENTRELINE",
-                    (zero - std::f64::consts::FRAC_PI_2)
-                        .to_degrees()
-                        .rem_euclid(360.0)
-                ),
-                format!(
-                    "ROLLER RADIUS {} MM, MAX LIFT {:.6} MM",
-                    p.roller_radius,
-                    p.samples.iter().map(|s| s.lift).fold(0.0, f64::max)
-                ),
-            ],
+            extra,
         };
         let drawing = cam_disc(
             &path,
@@ -696,6 +859,33 @@ fn export_outputs(
     out.add(dir.join("lever.dxf"), drawing.to_dxf_with(opts.dxf));
     out.add(dir.join("lever.svg"), to_svg(&drawing));
     Ok(lines)
+}
+
+/// A full circle as a closed path of two counter-clockwise half-circle arcs (exact, deviation 0).
+fn circle_path(center: hvvt_geometry::Point, radius: f64) -> hvvt_geometry::arcfit::ArcPath {
+    use hvvt_geometry::arcfit::{ArcPath, Segment};
+    let a = center + hvvt_geometry::Vec2::new(radius, 0.0);
+    let b = center + hvvt_geometry::Vec2::new(-radius, 0.0);
+    ArcPath {
+        segments: vec![
+            Segment::Arc {
+                center,
+                radius,
+                start: a,
+                end: b,
+                ccw: true,
+            },
+            Segment::Arc {
+                center,
+                radius,
+                start: b,
+                end: a,
+                ccw: true,
+            },
+        ],
+        closed: true,
+        max_deviation: 0.0,
+    }
 }
 
 #[cfg(test)]

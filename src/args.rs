@@ -31,8 +31,9 @@ pub enum Command {
         /// The design spec (TOML).
         spec: PathBuf,
         /// Phase in degrees: `60`, or a range `60:140` or `60:140:10` (from:to:step, inclusive).
-        /// Default: the spec's usable range.
-        #[arg(long, allow_hyphen_values = true)]
+        /// For a static eccentric (UniValve) the control angle (`--control` is the same
+        /// option). Default: the spec's usable range (or `eccentric.control`).
+        #[arg(long, visible_alias = "control", allow_hyphen_values = true)]
         phase: Option<String>,
         /// Output directory for the per-phase CSV files.
         #[arg(short, long, default_value = "out")]
@@ -88,6 +89,25 @@ pub enum Command {
         /// Also write the plots as PNG into this directory.
         #[arg(long)]
         png: Option<PathBuf>,
+    },
+    /// Compare the families of two designs (phase sweep for HVVT, control-angle sweep for a
+    /// static eccentric): maximum lift against opening duration and closing acceleration
+    /// against maximum lift (the paper's Figure 13), the duration at equal partial lift and
+    /// its ratio; writes compare.csv and two SVG plots.
+    Compare {
+        /// The first design spec (TOML), e.g. the HVVT design.
+        a: PathBuf,
+        /// The second design spec (TOML), e.g. the UniValve design.
+        b: PathBuf,
+        /// Output directory of the plots and the table.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+        /// Print the comparison as JSON instead of tables.
+        #[arg(long)]
+        json: bool,
+        /// Partial lift in mm at which the durations are interpolated and compared.
+        #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
+        at_lift: f64,
     },
     /// Run the whole pipeline on the embedded reference design and write every output.
     Demo {

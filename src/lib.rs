@@ -7,5 +7,6 @@
 pub mod app;
 mod args;
 mod check;
+pub mod compare;
 mod report;
 pub mod spec;

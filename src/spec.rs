@@ -33,7 +33,7 @@ pub struct Spec {
     #[serde(default)]
     pub design: DesignMeta,
     pub cam: DiskSpec,
-    pub eccentric: DiskSpec,
+    pub eccentric: EccentricSpec,
     pub lever: LeverSpec,
     #[serde(default)]
     pub guide: GuideSpec,
@@ -73,6 +73,50 @@ pub struct DiskSpec {
     pub bore_diameter: Option<f64>,
     pub lift: LiftSpec,
 }
+
+/// `[eccentric]`: a rotating disk (HVVT, the default) or a static eccentric circle
+/// (`kind = "static"`, UniValve). Which fields apply depends on the kind; docs/spec.md.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EccentricSpec {
+    #[serde(default)]
+    pub kind: EccentricKind,
+    pub center: [f64; 2],
+    pub sense: SenseSpec,
+    pub roller_radius: f64,
+    pub bore_diameter: Option<f64>,
+    // Rotating.
+    pub base_radius: Option<f64>,
+    pub max_lift: Option<f64>,
+    pub lift: Option<LiftSpec>,
+    // Static.
+    /// Eccentric circle radius, mm.
+    pub radius: Option<f64>,
+    /// Circle centre relative to the shaft centre at control angle 0, mm.
+    pub offset: Option<[f64; 2]>,
+    /// Control-angle range `[from, to]`, degrees.
+    pub control: Option<[f64; 2]>,
+    /// Control-angle step over the range, degrees.
+    pub control_step: Option<f64>,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy, Default, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum EccentricKind {
+    #[default]
+    Rotating,
+    Static,
+}
+
+impl EccentricSpec {
+    /// Whether this is a static eccentric (UniValve).
+    pub fn is_static(&self) -> bool {
+        self.kind == EccentricKind::Static
+    }
+}
+
+/// Default control-angle step of a static eccentric, degrees.
+pub const DEFAULT_CONTROL_STEP: f64 = 10.0;
 
 #[derive(Debug, Deserialize, Clone, Copy)]
 #[serde(rename_all = "lowercase")]
@@ -119,6 +163,8 @@ pub struct LeverSpec {
     /// Bore diameter of both roller axles in the lever drawing, mm.
     #[serde(default = "default_axle_bore")]
     pub axle_bore_diameter: f64,
+    /// Outline of the lever body: a closed polygon, head frame in the reference configuration.
+    pub outline: Option<Vec<[f64; 2]>>,
 }
 
 fn default_axle_bore() -> f64 {
@@ -140,6 +186,8 @@ pub struct RockerSpec {
     pub roller_radius: f64,
     pub pad_center: [f64; 2],
     pub pad_radius: f64,
+    /// Outline of the rocker body: a closed polygon, head frame in the reference configuration.
+    pub outline: Option<Vec<[f64; 2]>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -277,11 +325,15 @@ impl Loaded {
     /// Parses spec text; `path` names it in messages and anchors relative table paths.
     pub fn parse(path: &Path, source: String) -> Result<Loaded, SpecError> {
         match toml::from_str::<Spec>(&source) {
-            Ok(spec) => Ok(Loaded {
-                spec,
-                source,
-                path: path.to_path_buf(),
-            }),
+            Ok(spec) => {
+                let loaded = Loaded {
+                    spec,
+                    source,
+                    path: path.to_path_buf(),
+                };
+                loaded.check_outlines()?;
+                Ok(loaded)
+            }
             Err(e) => {
                 let at = e.span().map(|s| line_col(&source, s.start));
                 let msg = e.message().to_string();
@@ -292,6 +344,63 @@ impl Loaded {
                 Err(SpecError { message })
             }
         }
+    }
+
+    /// Validates `lever.outline` and `rocker.outline`: at least 3 points, finite coordinates.
+    fn check_outlines(&self) -> Result<(), SpecError> {
+        for (field, o) in [
+            ("lever.outline", &self.spec.lever.outline),
+            ("rocker.outline", &self.spec.rocker.outline),
+        ] {
+            let Some(pts) = o else { continue };
+            if pts.len() < 3 {
+                return Err(self.error(
+                    field,
+                    format!(
+                        "a closed polygon needs at least 3 points [x, y], got {}",
+                        pts.len()
+                    ),
+                ));
+            }
+            if let Some(k) = pts
+                .iter()
+                .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+            {
+                return Err(
+                    self.error(&format!("{field}[{k}]"), "must be finite coordinates in mm")
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// The part outlines for the clearance check, `(lever, rocker)`: closed polygons (the last
+    /// point joins the first), head frame in the reference configuration, mm; validated when
+    /// the spec was parsed (at least 3 points, finite).
+    pub fn outlines(&self) -> (Option<Vec<Point>>, Option<Vec<Point>>) {
+        let conv = |o: &Option<Vec<[f64; 2]>>| {
+            o.as_ref()
+                .map(|v| v.iter().map(|p| Point::new(p[0], p[1])).collect())
+        };
+        (
+            conv(&self.spec.lever.outline),
+            conv(&self.spec.rocker.outline),
+        )
+    }
+
+    /// Whether the eccentric is static (UniValve): the simulation sweeps its control angle.
+    pub fn is_static(&self) -> bool {
+        self.spec.eccentric.is_static()
+    }
+
+    /// The control-angle sweep of a static eccentric, degrees: `eccentric.control` in steps of
+    /// `eccentric.control_step` (default 10°). `None` for a rotating eccentric.
+    pub fn control_range(&self) -> Option<([f64; 2], f64)> {
+        let e = &self.spec.eccentric;
+        if !e.is_static() {
+            return None;
+        }
+        Some((e.control?, e.control_step.unwrap_or(DEFAULT_CONTROL_STEP)))
     }
 
     /// Reads and parses a spec file.
@@ -394,6 +503,8 @@ impl Loaded {
                 ))
             }
         };
+        let e = &s.eccentric;
+        let (static_eccentric, eccentric_base) = self.eccentric_kind_fields()?;
         let layout = LayoutInput {
             cam: Disk {
                 center: pt(s.cam.center),
@@ -403,13 +514,13 @@ impl Loaded {
                 roller_radius: s.cam.roller_radius,
             },
             eccentric: Disk {
-                center: pt(s.eccentric.center),
-                sense: sense(s.eccentric.sense),
-                base_radius: s.eccentric.base_radius,
+                center: pt(e.center),
+                sense: sense(e.sense),
+                base_radius: eccentric_base,
                 max_lift: f64::NAN,
-                roller_radius: s.eccentric.roller_radius,
+                roller_radius: e.roller_radius,
             },
-            eccentric_max_lift: s.eccentric.max_lift,
+            eccentric_max_lift: e.max_lift,
             p1: pt(s.lever.cam_roller),
             p2: pt(s.lever.eccentric_roller),
             guide_point: s.lever.guide_point.map(pt),
@@ -425,6 +536,7 @@ impl Loaded {
             valve_direction: Vec2::new(s.valve.direction[0], s.valve.direction[1]),
             valve_max_lift: s.valve.max_lift,
             transfer,
+            static_eccentric,
         };
         let step = s.synthesis.step;
         if !(step > 0.0 && step <= 5.0) || ((360.0 / step) - (360.0 / step).round()).abs() > 1e-9 {
@@ -439,10 +551,119 @@ impl Loaded {
         Ok(DesignInput {
             layout,
             cam_lift: self.lift_curve("cam", &s.cam.lift, s.valve.max_lift)?,
-            eccentric_lift: self.lift_curve("eccentric", &s.eccentric.lift, s.valve.max_lift)?,
+            eccentric_lift: match &e.lift {
+                Some(l) if !e.is_static() => self.lift_curve("eccentric", l, s.valve.max_lift)?,
+                // A static eccentric at its full-lift setting: the valve lift with the cam at
+                // maximum is V_max at every eccentric angle.
+                _ => {
+                    let angles: Vec<f64> = (0..8).map(|k| k as f64 * 45.0).collect();
+                    LiftCurve::from_table("eccentric", &angles, &[s.valve.max_lift; 8])
+                        .map_err(|err| self.synthesis_error(&err))?
+                }
+            },
             step: step.to_radians(),
             working_intervals: s.working_curve.intervals,
         })
+    }
+
+    /// The kind-specific `[eccentric]` fields: the static eccentric (or `None`) and the base
+    /// radius of a rotating one (NaN for a static one). Fields of the other kind are refused.
+    fn eccentric_kind_fields(
+        &self,
+    ) -> Result<(Option<hvvt_synthesis::disk::StaticEccentricInput>, f64), SpecError> {
+        let e = &self.spec.eccentric;
+        if e.is_static() {
+            for (f, given) in [
+                ("eccentric.base_radius", e.base_radius.is_some()),
+                ("eccentric.max_lift", e.max_lift.is_some()),
+                ("eccentric.lift", e.lift.is_some()),
+            ] {
+                if given {
+                    return Err(self.error(
+                        f,
+                        "does not apply to a static eccentric (kind = \"static\"): give radius, offset and control",
+                    ));
+                }
+            }
+            if self.spec.simulation.phase.is_some() {
+                return Err(self.error(
+                    "simulation.phase",
+                    "a static eccentric has no phase: its control-angle range is eccentric.control",
+                ));
+            }
+            let offset = e.offset.ok_or_else(|| {
+                self.error(
+                    "eccentric.offset",
+                    "missing: the circle centre relative to the shaft centre at control angle 0, [x, y] mm",
+                )
+            })?;
+            let control = e.control.ok_or_else(|| {
+                self.error(
+                    "eccentric.control",
+                    "missing: the control-angle range [from, to], degrees (0 = full lift)",
+                )
+            })?;
+            if !(control[0].is_finite() && control[1].is_finite()) || control[1] < control[0] {
+                return Err(self.error(
+                    "eccentric.control",
+                    format!(
+                        "[{}, {}] must be a finite range [from, to] with from <= to, degrees",
+                        control[0], control[1]
+                    ),
+                ));
+            }
+            if let Some(st) = e.control_step {
+                if !(st.is_finite() && st > 0.0) {
+                    return Err(self.error(
+                        "eccentric.control_step",
+                        format!("{st}° must be a positive angle"),
+                    ));
+                }
+            }
+            if let Some(r) = e.radius {
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(self.error(
+                        "eccentric.radius",
+                        format!("must be a positive length in mm, got {r}"),
+                    ));
+                }
+            }
+            Ok((
+                Some(hvvt_synthesis::disk::StaticEccentricInput {
+                    offset: Vec2::new(offset[0], offset[1]),
+                    radius: e.radius,
+                    control: (control[0].to_radians(), control[1].to_radians()),
+                }),
+                f64::NAN,
+            ))
+        } else {
+            for (f, given) in [
+                ("eccentric.radius", e.radius.is_some()),
+                ("eccentric.offset", e.offset.is_some()),
+                ("eccentric.control", e.control.is_some()),
+                ("eccentric.control_step", e.control_step.is_some()),
+            ] {
+                if given {
+                    return Err(self.error(
+                        f,
+                        "applies only to a static eccentric: set eccentric.kind = \"static\"",
+                    ));
+                }
+            }
+            if e.lift.is_none() {
+                return Err(self.error(
+                    "eccentric.lift",
+                    "missing: segments = [...] or table = \"file.csv\"",
+                ));
+            }
+            let base = e.base_radius.ok_or_else(|| {
+                self.error(
+                    "eccentric.base_radius",
+                    "missing: the base (zero-lift) circle radius of the contour, mm",
+                )
+            })?;
+            Ok((None, base))
+        }
     }
 
     fn lift_curve(&self, name: &str, l: &LiftSpec, vmax: f64) -> Result<LiftCurve, SpecError> {

@@ -4,11 +4,13 @@
 #![allow(clippy::unwrap_used)]
 
 mod check;
+mod compare;
 mod errors;
 mod pipeline;
 mod regression;
 mod report;
 mod strategies;
+mod univalve;
 
 use hvvt::spec::Loaded;
 use hvvt_kinematics::Mechanism;

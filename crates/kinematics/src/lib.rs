@@ -81,14 +81,28 @@ const MAX_STEP: f64 = 0.1;
 const MAX_ITER: usize = 40;
 
 impl Mechanism {
-    /// The mechanism of a synthesised HVVT design (both disks rotating).
+    /// The mechanism of a synthesised design: both disks rotating (HVVT), or a static
+    /// eccentric circle when the layout has one (UniValve; the phase argument of the solve is
+    /// then the control angle).
     pub fn from_design(design: &hvvt_synthesis::Design) -> Mechanism {
+        let eccentric = match design.layout.static_eccentric {
+            Some(se) => Eccentric::Static {
+                offset: se.offset,
+                pitch_radius: se.radius + design.layout.eccentric.roller_radius,
+            },
+            None => Eccentric::Rotating(design.eccentric.pitch.clone()),
+        };
         Mechanism {
             layout: design.layout.clone(),
             working: design.working.clone(),
             cam: design.cam.pitch.clone(),
-            eccentric: Eccentric::Rotating(design.eccentric.pitch.clone()),
+            eccentric,
         }
+    }
+
+    /// Whether the eccentric is static (the phase is a control angle).
+    pub fn is_static(&self) -> bool {
+        matches!(self.eccentric, Eccentric::Static { .. })
     }
 
     /// The hint for the reference configuration: the rollers where the layout puts them.
@@ -181,8 +195,10 @@ impl Mechanism {
                 let m = Circle::new(p1, d12)
                     .intersect(&Circle::new(center, *pitch_radius))
                     .map_err(|e| err("eccentric roller", e))?;
-                let side = (e_c - l.p1).cross(l.p2 - l.p1);
-                let e = e_c - p1;
+                // The side of the line P1 → circle centre that P2 takes in the reference
+                // configuration (as `Layout::p2_on`).
+                let side = (e_c + *offset - l.p1).cross(l.p2 - l.p1);
+                let e = center - p1;
                 let p2 = if e.cross(m.left - p1).signum() == side.signum() {
                     m.left
                 } else {

@@ -13,7 +13,9 @@ pub struct RunOptions {
     pub threshold: f64,
     /// The intended event, for zero-lift integrity: the cam angle where the cam's opening flank
     /// starts and the eccentric angle where the eccentric's closing flank ends. At phase φ the
-    /// event runs from the first to the second minus φ; lift outside it is unwanted.
+    /// event runs from the first to the second minus φ; lift outside it is unwanted. With a
+    /// static eccentric both are cam angles and the window does not move with the control
+    /// angle.
     pub event: Option<(f64, f64)>,
 }
 
@@ -122,7 +124,11 @@ impl Run {
             acceleration.push((-m2 + 16.0 * m1 - 30.0 * z + 16.0 * p1 - p2) / (12.0 * h * h));
             jerk.push((-m2 + 2.0 * m1 - 2.0 * p1 + p2) / (2.0 * h * h * h));
         }
-        let summary = summarize(phase, h, &lift, &acceleration, opts);
+        // A rotating eccentric's closing flank moves with the phase; a static eccentric's
+        // event window is fixed in cam angle.
+        let shift = if mech.is_static() { 0.0 } else { phase };
+        let mut summary = summarize(shift, h, &lift, &acceleration, opts);
+        summary.phase_deg = phase.to_degrees();
         Ok(Run {
             phase,
             cam_angle,

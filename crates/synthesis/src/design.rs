@@ -1,5 +1,6 @@
 //! A whole synthesised design: layout, working curve, cam and eccentric.
 
+use crate::disk::{static_eccentric_profile, StaticEccentric};
 use crate::lift::{LiftCurve, PieceKind};
 use crate::{
     synthesize_cam, synthesize_eccentric, Derivation, DiskProfile, Layout, LayoutInput,
@@ -13,7 +14,10 @@ pub struct DesignInput {
     pub layout: LayoutInput,
     /// Valve lift wanted with the eccentric at maximum, over the cam angle.
     pub cam_lift: LiftCurve,
-    /// Valve lift wanted with the cam at maximum, over the eccentric angle.
+    /// Valve lift wanted with the cam at maximum, over the eccentric angle. For a static
+    /// eccentric (`layout.static_eccentric`) this is unused by the synthesis; give the constant
+    /// V_max (what the eccentric at its full-lift setting delivers), see
+    /// [`LiftCurve::from_table`].
     pub eccentric_lift: LiftCurve,
     /// Disk-angle spacing of the synthesised pitch points, radians.
     pub step: f64,
@@ -66,12 +70,18 @@ impl Design {
         }
         let working = WorkingCurve::synthesize(&layout, input.working_intervals)?;
         let cam = synthesize_cam(&layout, |t| input.cam_lift.eval(t).v, input.step)?;
-        let eccentric = synthesize_eccentric(
-            &layout,
-            &working,
-            |t| input.eccentric_lift.eval(t).v,
-            input.step,
-        )?;
+        let eccentric = match &layout.static_eccentric {
+            Some(se) => {
+                check_static_base_circle(&layout, &working, se)?;
+                static_eccentric_profile(&layout, se, input.step)?
+            }
+            None => synthesize_eccentric(
+                &layout,
+                &working,
+                |t| input.eccentric_lift.eval(t).v,
+                input.step,
+            )?,
+        };
         Ok(Design {
             layout,
             derivations,
@@ -85,15 +95,21 @@ impl Design {
 
     /// The intended event for zero-lift integrity: the cam angle where the cam's first rise
     /// from zero starts, and the eccentric angle where its last fall to zero ends (radians).
+    /// With a static eccentric the second is the cam angle where the cam's last fall to zero
+    /// ends (the window does not move with the control angle).
     pub fn event_window(&self) -> Option<(f64, f64)> {
+        let closing = if self.layout.static_eccentric.is_some() {
+            &self.cam_lift
+        } else {
+            &self.eccentric_lift
+        };
         let open = self
             .cam_lift
             .pieces()
             .into_iter()
             .find(|p| p.kind == PieceKind::Rise && p.from_mm <= 1e-12)?
             .start_rad;
-        let close = self
-            .eccentric_lift
+        let close = closing
             .pieces()
             .into_iter()
             .rev()
@@ -101,4 +117,47 @@ impl Design {
             .end_rad;
         Some((open, close))
     }
+}
+
+/// Zero-lift integrity of a static eccentric on the cam's base circle: at every control angle
+/// of the range (sampled at 0.25° and at both ends) the rocker roller must sit on the zero-lift
+/// arc with the cam on its base circle, so that the valve lift is exactly 0 there.
+///
+/// # Errors
+///
+/// [`SynthesisError::Layout`] on `eccentric.control` naming the first control angle where the
+/// valve would lift on the base circle, or a jam.
+fn check_static_base_circle(
+    layout: &Layout,
+    working: &WorkingCurve,
+    se: &StaticEccentric,
+) -> Result<(), SynthesisError> {
+    let (a, b) = se.control;
+    let n = (((b - a) / 0.25f64.to_radians()).ceil() as usize).max(1);
+    for k in 0..=n {
+        let g = a + (b - a) * k as f64 / n as f64;
+        let pose = layout.pose_static(0.0, g).map_err(|e| {
+            SynthesisError::layout(
+                "eccentric.control",
+                format!(
+                    "the lever cannot reach the eccentric circle at control angle {:.2}° with the cam on its base circle: {e}",
+                    g.to_degrees()
+                ),
+            )
+        })?;
+        let c = working.rocker_contact(layout, &pose, 0.0).map_err(|e| {
+            SynthesisError::geometry("base-circle check of the static eccentric", e)
+        })?;
+        if c.u.is_some() {
+            return Err(SynthesisError::layout(
+                "eccentric.control",
+                format!(
+                    "at control angle {:.2}° the valve lifts {:.6} mm with the cam on its base circle: the eccentric turns the lever past the transition point into the lift area (control angles must turn it the other way: change eccentric.sense or the range; 0° is the full-lift setting)",
+                    g.to_degrees(),
+                    c.lift
+                ),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -306,3 +306,103 @@ pub fn synthesize_eccentric(
         samples,
     )
 }
+
+/// A static eccentric (the UniValve comparison system, DESIGN §5): a circle whose centre sits
+/// `offset` from the eccentric shaft centre, turned to a control angle instead of rotating with
+/// the cam. The eccentric roller P2 rides on the circle's pitch circle (radius `radius` plus the
+/// roller radius).
+///
+/// Convention: the control angle γ is measured in the eccentric's sense of rotation from the
+/// *full-lift setting* γ = 0, which is the reference configuration (cam roller on its base
+/// circle, P2 on the circle with the offset as given). The working curve is synthesised at γ = 0,
+/// so there the valve lift equals the cam's input curve; turning the eccentric away from γ = 0
+/// turns the lever back about the guide point into its zero-lift arc, and lift and duration
+/// fall together.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticEccentric {
+    /// Centre of the eccentric circle relative to the shaft centre at control angle 0, head
+    /// frame, mm; its length is the eccentricity.
+    pub offset: hvvt_geometry::Vec2,
+    /// Radius of the eccentric circle (the contour the roller runs on), mm.
+    pub radius: f64,
+    /// Control-angle range `(from, to)`, radians.
+    pub control: (f64, f64),
+}
+
+impl StaticEccentric {
+    /// The eccentricity |offset|, mm.
+    pub fn eccentricity(&self) -> f64 {
+        self.offset.length()
+    }
+
+    /// Offset of the circle centre from the shaft centre at control angle `gamma` (radians),
+    /// turned in the eccentric's sense `sense`.
+    pub fn offset_at(&self, sense: Sense, gamma: f64) -> hvvt_geometry::Vec2 {
+        self.offset.rotate(sense.sign() * gamma)
+    }
+}
+
+/// The contour of a static eccentric as a disk profile: its pitch circle (eccentric circle plus
+/// roller) at control angle 0 as a polar curve about the shaft centre, in the eccentric frame
+/// (the head frame at control angle 0).
+///
+/// The samples run in the eccentric's sense from the high point (the offset direction, sample
+/// angle 0) in steps of `step`; a sample's `lift` is the roller lift above the circle's lowest
+/// point about the shaft centre (0 … 2·eccentricity).
+///
+/// # Errors
+///
+/// An eccentricity not below the pitch-circle radius (the circle does not enclose the shaft
+/// centre), or a bad step.
+pub fn static_eccentric_profile(
+    layout: &Layout,
+    stat: &StaticEccentric,
+    step: f64,
+) -> Result<DiskProfile, SynthesisError> {
+    let e = stat.eccentricity();
+    let rho = stat.radius + layout.eccentric.roller_radius;
+    if !(e < stat.radius) {
+        return Err(SynthesisError::layout(
+            "eccentric.offset",
+            format!(
+                "the eccentricity {e:.6} mm must be smaller than the eccentric circle radius {:.6} mm (the circle must enclose the shaft)",
+                stat.radius
+            ),
+        ));
+    }
+    let psi0 = if e > 0.0 { stat.offset.angle() } else { 0.0 };
+    let s = layout.eccentric.sense.sign();
+    let low = rho - e;
+    let mut samples = Vec::new();
+    for a in grid(step)? {
+        let psi = hvvt_geometry::wrap_angle(psi0 + s * a);
+        let dir = hvvt_geometry::Vec2::from_angle(psi);
+        let along = stat.offset.dot(dir);
+        let across = stat.offset.cross(dir);
+        let r = along + (rho * rho - across * across).sqrt();
+        samples.push(PitchSample {
+            angle: a,
+            lift: r - low,
+            psi,
+            rho: r,
+        });
+    }
+    build(
+        Which::Eccentric,
+        layout.eccentric.sense,
+        layout.eccentric.roller_radius,
+        samples,
+    )
+}
+
+/// A static eccentric as given: the radius is derived from the reference configuration when
+/// omitted (|P2 − (E + offset)| − r2) and checked (1e-6 mm) when given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticEccentricInput {
+    /// Circle centre relative to the shaft centre at control angle 0, head frame, mm.
+    pub offset: hvvt_geometry::Vec2,
+    /// Eccentric circle radius, mm.
+    pub radius: Option<f64>,
+    /// Control-angle range `(from, to)`, radians.
+    pub control: (f64, f64),
+}

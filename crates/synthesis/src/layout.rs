@@ -5,6 +5,7 @@
 //! disks' base circles, valve closed. The lever frame is the head frame there, so a lever pose
 //! is the rigid motion that carries reference coordinates to the current ones.
 
+use crate::disk::{StaticEccentric, StaticEccentricInput};
 use crate::{SynthesisError, Transfer};
 use hvvt_geometry::{Circle, Point, Rigid, Rot, Vec2};
 
@@ -95,6 +96,11 @@ pub struct Layout {
     pub valve_max_lift: f64,
     /// Transfer law of the working curve.
     pub transfer: Transfer,
+    /// `Some` for a static eccentric (UniValve): the eccentric circle, turned to a control
+    /// angle. Then `eccentric.base_radius` is the circle's lowest point about the shaft centre
+    /// (radius − eccentricity) and `eccentric.max_lift` twice the eccentricity, and no H2 is
+    /// derived.
+    pub static_eccentric: Option<StaticEccentric>,
 }
 
 /// Everything a layout can be given; `None` fields are derived (DESIGN §3).
@@ -125,6 +131,9 @@ pub struct LayoutInput {
     pub valve_max_lift: f64,
     /// Transfer law.
     pub transfer: Transfer,
+    /// A static eccentric (UniValve) instead of a rotating one; `eccentric.base_radius` and
+    /// `eccentric_max_lift` are then unused.
+    pub static_eccentric: Option<StaticEccentricInput>,
 }
 
 /// How a derived or checked layout value came about.
@@ -132,8 +141,10 @@ pub struct LayoutInput {
 pub struct Derivation {
     /// Spec field, e.g. `eccentric.max_lift`.
     pub field: &'static str,
-    /// The value used, mm.
+    /// The value used, in `unit`.
     pub value: f64,
+    /// `"mm"`, or `"deg"` for an angle.
+    pub unit: &'static str,
     /// The given value when the spec had one (then `value` is the derived one and the two
     /// agree within `tolerance`).
     pub given: Option<f64>,
@@ -166,6 +177,75 @@ fn finite_point(field: &str, p: Point) -> Result<(), SynthesisError> {
     }
 }
 
+/// Resolves a static eccentric: offset finite, control range finite and ordered, radius
+/// derived from P2 or checked against it.
+fn resolve_static(
+    i: &LayoutInput,
+    se: &StaticEccentricInput,
+) -> Result<StaticEccentric, SynthesisError> {
+    if !(se.offset.x.is_finite() && se.offset.y.is_finite()) {
+        return Err(SynthesisError::layout(
+            "eccentric.offset",
+            "must be finite coordinates in mm",
+        ));
+    }
+    let (a, b) = se.control;
+    if !(a.is_finite() && b.is_finite()) || b < a {
+        return Err(SynthesisError::layout(
+            "eccentric.control",
+            "must be a finite range [from, to] with from <= to, degrees",
+        ));
+    }
+    if (b - a) > std::f64::consts::TAU {
+        return Err(SynthesisError::layout(
+            "eccentric.control",
+            "spans more than a whole turn",
+        ));
+    }
+    let m0 = i.eccentric.center + se.offset;
+    let rho = i.p2.distance(m0);
+    let derived = rho - i.eccentric.roller_radius;
+    let radius = match se.radius {
+        Some(r) => {
+            positive("eccentric.radius", r)?;
+            if (r + i.eccentric.roller_radius - rho).abs() > LAYOUT_TOLERANCE {
+                return Err(SynthesisError::layout(
+                    "lever.eccentric_roller",
+                    format!(
+                        "the eccentric roller must sit on the eccentric circle at control angle 0: |P2 − (E + offset)| = {rho:.6} mm, eccentric.radius + eccentric.roller_radius = {:.6} mm",
+                        r + i.eccentric.roller_radius
+                    ),
+                ));
+            }
+            r
+        }
+        None => {
+            if !(derived > 0.0) {
+                return Err(SynthesisError::layout(
+                    "eccentric.radius",
+                    format!("derived as |P2 − (E + offset)| − roller radius = {derived:.6} mm: P2 lies inside the roller's reach of the circle centre"),
+                ));
+            }
+            derived
+        }
+    };
+    let out = StaticEccentric {
+        offset: se.offset,
+        radius,
+        control: se.control,
+    };
+    if !(out.eccentricity() < radius) {
+        return Err(SynthesisError::layout(
+            "eccentric.offset",
+            format!(
+                "the eccentricity {:.6} mm must be smaller than the eccentric circle radius {radius:.6} mm",
+                out.eccentricity()
+            ),
+        ));
+    }
+    Ok(out)
+}
+
 impl Layout {
     /// Resolves and checks a layout: radii positive, rollers on their base circles, G on the
     /// guide, the zero-lift corners closable; derives what is omitted.
@@ -179,7 +259,6 @@ impl Layout {
             ("cam.base_radius", i.cam.base_radius),
             ("cam.max_lift", i.cam.max_lift),
             ("cam.roller_radius", i.cam.roller_radius),
-            ("eccentric.base_radius", i.eccentric.base_radius),
             ("eccentric.roller_radius", i.eccentric.roller_radius),
             ("rocker.roller_radius", i.rocker.roller_radius),
             ("rocker.pad_radius", i.rocker.pad_radius),
@@ -187,7 +266,16 @@ impl Layout {
         ] {
             positive(f, v)?;
         }
+        if i.static_eccentric.is_none() {
+            positive("eccentric.base_radius", i.eccentric.base_radius)?;
+        }
         if let Some(h2) = i.eccentric_max_lift {
+            if i.static_eccentric.is_some() {
+                return Err(SynthesisError::layout(
+                    "eccentric.max_lift",
+                    "a static eccentric has no maximum lift H2 (its circle and offset fix P2)",
+                ));
+            }
             positive("eccentric.max_lift", h2)?;
         }
         for (f, p) in [
@@ -234,8 +322,12 @@ impl Layout {
                 ),
             ));
         }
+        let stat = match i.static_eccentric {
+            Some(se) => Some(resolve_static(i, &se)?),
+            None => None,
+        };
         let d2 = i.p2.distance(i.eccentric.center);
-        if (d2 - i.eccentric.base_pitch_radius()).abs() > LAYOUT_TOLERANCE {
+        if stat.is_none() && (d2 - i.eccentric.base_pitch_radius()).abs() > LAYOUT_TOLERANCE {
             return Err(SynthesisError::layout(
                 "lever.eccentric_roller",
                 format!(
@@ -267,6 +359,7 @@ impl Layout {
             value: r_g,
             given: i.guide_radius,
             tolerance: LAYOUT_TOLERANCE,
+            unit: "mm",
         });
         if r_g <= i.rocker.roller_radius {
             return Err(SynthesisError::layout(
@@ -274,12 +367,20 @@ impl Layout {
                 format!("{r_g:.3} mm leaves no zero-lift arc (must exceed rocker.roller_radius)"),
             ));
         }
-        let mut layout = Layout {
-            cam: i.cam,
-            eccentric: Disk {
+        let eccentric = match &stat {
+            Some(se) => Disk {
+                base_radius: se.radius - se.eccentricity(),
+                max_lift: 2.0 * se.eccentricity(),
+                ..i.eccentric
+            },
+            None => Disk {
                 max_lift: i.eccentric_max_lift.unwrap_or(f64::NAN),
                 ..i.eccentric
             },
+        };
+        let mut layout = Layout {
+            cam: i.cam,
+            eccentric,
             p1: i.p1,
             p2: i.p2,
             guide: Circle::new(guide_center, r_g),
@@ -287,6 +388,7 @@ impl Layout {
             valve_direction: i.valve_direction * (1.0 / ulen),
             valve_max_lift: i.valve_max_lift,
             transfer: i.transfer,
+            static_eccentric: stat,
         };
         // The rocker must be able to reach V_max.
         layout
@@ -310,6 +412,34 @@ impl Layout {
                 format!("the lever jams at full cam lift: {e}"),
             )
         })?;
+        if let Some(se) = stat {
+            derived.push(Derivation {
+                field: "eccentric.radius",
+                value: se.radius,
+                given: i.static_eccentric.and_then(|x| x.radius),
+                tolerance: LAYOUT_TOLERANCE,
+                unit: "mm",
+            });
+            layout.synthesis_pose(0.0).map_err(|e| {
+                SynthesisError::layout("eccentric", format!("the lever cannot close: {e}"))
+            })?;
+            layout.synthesis_pose(layout.cam.max_lift).map_err(|e| {
+                SynthesisError::layout(
+                    "cam.max_lift",
+                    format!("the lever jams at full cam lift on the static eccentric: {e}"),
+                )
+            })?;
+            if let Some(g) = layout.zero_lift_control_angle()? {
+                derived.push(Derivation {
+                    field: "eccentric.zero_lift_angle",
+                    value: g.to_degrees(),
+                    given: None,
+                    tolerance: 1e-9,
+                    unit: "deg",
+                });
+            }
+            return Ok((layout, derived));
+        }
         let h2 = layout.corner_eccentric_lift()?;
         if let Some(given) = i.eccentric_max_lift {
             if (given - h2).abs() > LAYOUT_TOLERANCE {
@@ -328,6 +458,7 @@ impl Layout {
             value: h2,
             given: i.eccentric_max_lift,
             tolerance: LAYOUT_TOLERANCE,
+            unit: "mm",
         });
         Ok((layout, derived))
     }
@@ -381,6 +512,136 @@ impl Layout {
         } else {
             m.right
         })
+    }
+
+    /// The pitch circle P2 rides on with a static eccentric at control angle `gamma`
+    /// (radians): centre E + offset turned by s_e·γ, radius circle + roller. `None` for a
+    /// rotating eccentric.
+    pub fn static_pitch_circle(&self, gamma: f64) -> Option<Circle> {
+        self.static_eccentric.map(|se| {
+            Circle::new(
+                self.eccentric.center + se.offset_at(self.eccentric.sense, gamma),
+                se.radius + self.eccentric.roller_radius,
+            )
+        })
+    }
+
+    /// P2 on the circle `circle` with P1 at `p1`: the meet of the circle of the axle distance
+    /// about P1 with `circle`, on the side of the line P1 → circle centre that the reference
+    /// configuration has (with `reference_center` the circle's centre there).
+    ///
+    /// # Errors
+    ///
+    /// The circles do not meet.
+    pub fn p2_on(
+        &self,
+        p1: Point,
+        circle: &Circle,
+        reference_center: Point,
+    ) -> Result<Point, hvvt_geometry::GeometryError> {
+        let m = Circle::new(p1, self.axle_distance()).intersect(circle)?;
+        let side = (reference_center - self.p1).cross(self.p2 - self.p1);
+        let e = circle.center - p1;
+        Ok(if e.cross(m.left - p1).signum() == side.signum() {
+            m.left
+        } else {
+            m.right
+        })
+    }
+
+    /// The lever pose at cam lift `h1` with a static eccentric at control angle `gamma`
+    /// (radians).
+    ///
+    /// # Errors
+    ///
+    /// A jam, or a rotating eccentric (no static circle).
+    pub fn pose_static(&self, h1: f64, gamma: f64) -> Result<Rigid, hvvt_geometry::GeometryError> {
+        let (Some(c), Some(c0)) = (
+            self.static_pitch_circle(gamma),
+            self.static_pitch_circle(0.0),
+        ) else {
+            return Err(hvvt_geometry::GeometryError::InvalidArgument(
+                "not a static eccentric",
+            ));
+        };
+        let p1 = self.p1_at(h1)?;
+        let p2 = self.p2_on(p1, &c, c0.center)?;
+        Ok(self.lever_pose(p1, p2))
+    }
+
+    /// The lever pose along the synthesis motion at cam lift `h1`: the eccentric at maximum
+    /// lift H2 (rotating) or at its full-lift control angle 0 (static).
+    ///
+    /// # Errors
+    ///
+    /// A jam.
+    pub fn synthesis_pose(&self, h1: f64) -> Result<Rigid, hvvt_geometry::GeometryError> {
+        if self.static_eccentric.is_some() {
+            self.pose_static(h1, 0.0)
+        } else {
+            self.pose_at(h1, self.eccentric.max_lift)
+        }
+    }
+
+    /// With a static eccentric: the smallest control angle in (0°, 180°] (radians) at which the
+    /// cam at full lift leaves the rocker roller exactly at the transition point — from there on
+    /// the valve stays closed (the analogue of HVVT's zero-lift corners). `None` when no control
+    /// angle up to 180° gets there, or for a rotating eccentric.
+    ///
+    /// # Tolerance
+    ///
+    /// The roller's lever-frame angle matches the transition's within 1e-13 rad.
+    ///
+    /// # Errors
+    ///
+    /// A jam on the way.
+    pub fn zero_lift_control_angle(&self) -> Result<Option<f64>, SynthesisError> {
+        if self.static_eccentric.is_none() {
+            return Ok(None);
+        }
+        let target = (self.rocker.roller_center - self.p1).angle();
+        let h1 = self.cam.max_lift;
+        let f = |g: f64| -> Result<f64, hvvt_geometry::GeometryError> {
+            let pose = self.pose_static(h1, g)?;
+            Ok(hvvt_geometry::wrap_angle(
+                self.roller_angle_in_lever(&pose) - target,
+            ))
+        };
+        let jam = |g: f64, e: hvvt_geometry::GeometryError| {
+            SynthesisError::layout(
+                "eccentric.control",
+                format!(
+                    "the lever jams at full cam lift and control angle {:.2}°: {e}",
+                    g.to_degrees()
+                ),
+            )
+        };
+        let f0 = f(0.0).map_err(|e| jam(0.0, e))?;
+        let step = 0.5f64.to_radians();
+        let (mut lo, mut flo) = (0.0, f0);
+        for k in 1..=360 {
+            let g = k as f64 * step;
+            let fg = match f(g) {
+                Ok(v) => v,
+                // The circles no longer meet far from the full-lift setting: no zero-lift angle.
+                Err(_) => return Ok(None),
+            };
+            if fg.signum() != flo.signum() {
+                let d = |x: f64| {
+                    let v = f(x).unwrap_or(f64::NAN);
+                    let dx = 1e-7;
+                    let dv = (f(x + dx).unwrap_or(f64::NAN) - f(x - dx).unwrap_or(f64::NAN))
+                        / (2.0 * dx);
+                    (v, dv)
+                };
+                let root = hvvt_geometry::roots::bracketed(d, lo, g, 1e-14, 1e-13, 200)
+                    .map_err(|e| SynthesisError::geometry("zero-lift control angle", e))?;
+                return Ok(Some(root.x));
+            }
+            lo = g;
+            flo = fg;
+        }
+        Ok(None)
     }
 
     /// The lever pose with the cam roller axle at `p1` and the eccentric roller axle at `p2`.
@@ -559,6 +820,7 @@ pub(crate) mod tests {
             valve_direction: Vec2::new(0.0, -1.0),
             valve_max_lift: 9.0,
             transfer: Transfer::Linear,
+            static_eccentric: None,
         }
     }
 

@@ -18,6 +18,10 @@ use hvvt_geometry::{roots, Ends, GeometryError, ParamCurve, Point, Rigid, Rot, S
 /// only to O(h²)) lie outside the used range.
 const PAD: f64 = 0.04;
 
+/// Distance along the zero-lift arc, mm, within which a roller at the transition point counts
+/// as on the arc.
+const TRANSITION_TOL: f64 = 1e-12;
+
 /// The synthesised working curve, in the lever frame.
 #[derive(Clone, Debug)]
 pub struct WorkingCurve {
@@ -110,9 +114,10 @@ pub struct RockerContact {
 }
 
 /// Point of the synthesis motion at parameter `u`: lever pose (cam lift u·H1, eccentric at
-/// maximum) and the roller centre in the head frame.
+/// maximum — a static eccentric at its full-lift control angle 0) and the roller centre in the
+/// head frame.
 fn synthesis_point(layout: &Layout, u: f64) -> Result<(Rigid, Point), GeometryError> {
-    let pose = layout.pose_at(u * layout.cam.max_lift, layout.eccentric.max_lift)?;
+    let pose = layout.synthesis_pose(u * layout.cam.max_lift)?;
     let v = layout.valve_max_lift * layout.transfer.value(u);
     let alpha = layout.rocker_angle_for_lift(v)?;
     Ok((pose, layout.rocker_roller_at(Rot::new(alpha))))
@@ -201,7 +206,10 @@ impl WorkingCurve {
         let p3_lever = inv.apply(p30);
         let side = self.direction * (self.transition - self.center).cross(p3_lever - self.center);
         let along = (self.transition - self.center).dot(p3_lever - self.center);
-        if side <= 0.0 && along > 0.0 {
+        // On the arc, or within 1e-12 mm (along the arc) of the transition point: rounding in
+        // the pose must not lift the valve where the roller sits exactly at the transition (a
+        // static eccentric at full lift on the cam's base circle).
+        if side <= TRANSITION_TOL * self.arc_pitch_radius && along > 0.0 {
             return Ok(RockerContact {
                 u: None,
                 rot: Rot::IDENTITY,
@@ -266,19 +274,37 @@ impl WorkingCurve {
 
     /// How far the zero-lift arc must reach back from the transition point, radians: the
     /// roller's lever-frame angle at the extreme positions of the cycle (both disks on base,
-    /// each alone at maximum) plus a 5° margin.
+    /// each alone at maximum; with a static eccentric: cam on base and at full lift at both ends
+    /// of the control range) plus a 5° margin.
     ///
     /// # Errors
     ///
     /// A jam at one of those positions.
     pub fn zero_lift_span(&self, layout: &Layout) -> Result<f64, GeometryError> {
         let mut span: f64 = 0.0;
-        for (h1, h2) in [
-            (0.0, 0.0),
-            (layout.cam.max_lift, 0.0),
-            (0.0, layout.eccentric.max_lift),
-        ] {
-            let a = layout.roller_angle_in_lever(&layout.pose_at(h1, h2)?);
+        let mut poses = Vec::new();
+        match layout.static_eccentric {
+            // Cam on base and at full lift, at both ends of the control range (and at the
+            // full-lift setting).
+            Some(se) => {
+                for h1 in [0.0, layout.cam.max_lift] {
+                    for g in [se.control.0, se.control.1, 0.0] {
+                        poses.push(layout.pose_static(h1, g)?);
+                    }
+                }
+            }
+            None => {
+                for (h1, h2) in [
+                    (0.0, 0.0),
+                    (layout.cam.max_lift, 0.0),
+                    (0.0, layout.eccentric.max_lift),
+                ] {
+                    poses.push(layout.pose_at(h1, h2)?);
+                }
+            }
+        }
+        for pose in &poses {
+            let a = layout.roller_angle_in_lever(pose);
             span = span.max(self.direction * hvvt_geometry::wrap_angle(self.transition_angle - a));
         }
         Ok(span + 5f64.to_radians())
