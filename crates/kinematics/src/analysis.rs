@@ -17,7 +17,12 @@
 //!   P3's circle about the rocker pivot A, against the working-curve normal (radial from G on
 //!   the zero-lift arc).
 //!
+//! Clearance between the disks and the lever and rocker bodies: [`clearance`].
+//!
 //! No I/O here.
+
+mod clearance;
+pub use clearance::{clearance, Body, Clearance, Disk};
 
 use crate::{Eccentric, Hint, KinematicsError, Mechanism, Run, State};
 use hvvt_geometry::{GeometryError, ParamCurve, Point, PolarCurve, Vec2};
