@@ -42,6 +42,21 @@ impl SynthesisError {
         }
     }
 
+    /// The same error placed at a curve and segment: an [`SynthesisError::InputCurve`] gets
+    /// `curve` and `segment` (e.g. an [`crate::accel::AccelerationLaw`] error, built for the
+    /// curve `input`, placed where the spec wrote the law); other errors are returned as they
+    /// are.
+    pub fn located(self, curve: &str, segment: Option<usize>) -> SynthesisError {
+        match self {
+            SynthesisError::InputCurve { reason, .. } => SynthesisError::InputCurve {
+                curve: curve.to_string(),
+                segment,
+                reason,
+            },
+            other => other,
+        }
+    }
+
     /// A [`SynthesisError::Geometry`] with its context.
     pub fn geometry(context: impl Into<String>, source: GeometryError) -> SynthesisError {
         SynthesisError::Geometry {

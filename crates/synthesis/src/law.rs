@@ -22,15 +22,23 @@
 //! harmonic one start and end with zero acceleration, so they join a dwell with continuous
 //! acceleration (C2); cycloidal, 3-4-5 and the modified laws have a jerk jump there, 4-5-6-7 does
 //! not (C3).
+//!
+//! Besides these closed-form laws, [`Law::Acceleration`] holds an acceleration-based law
+//! ([`AccelerationLaw`], module [`crate::accel`]): `s″` a spline through control values,
+//! integrated twice and closed exactly. It is shared behind an [`Arc`], so a `Law` is cheap to
+//! clone (but no longer `Copy`). It need not be point-symmetric: [`Law::reversed`] gives the
+//! mirror-image law for a fall.
 
+pub use crate::accel::{AccelerationLaw, EndJerk};
 use crate::SynthesisError;
 use hvvt_geometry::Jet;
 use std::f64::consts::PI;
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 
 /// A normalised motion law (rise from 0 to 1 over a unit interval).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Law {
     /// Cycloidal: `s = u − sin(2πu)/(2π)`.
     Cycloidal,
@@ -48,6 +56,10 @@ pub enum Law {
     ModifiedTrapezoid,
     /// Simple harmonic: `s = (1 − cos πu)/2` (acceleration jumps at both ends).
     Harmonic,
+    /// Acceleration-based: `s″` a cubic spline through control values, closed exactly (see
+    /// [`crate::accel`]). Zero acceleration at both ends; zero jerk there too with
+    /// [`EndJerk::Zero`].
+    Acceleration(Arc<AccelerationLaw>),
 }
 
 /// The dimensionless extremes of a law's derivatives, closed-form (see the module docs).
@@ -82,7 +94,8 @@ fn modified_trapezoid_amplitude() -> f64 {
 }
 
 impl Law {
-    /// Every law, in the order of the enum.
+    /// Every closed-form law, in the order of the enum ([`Law::Acceleration`] needs control
+    /// values, so it is not listed).
     pub const ALL: [Law; 6] = [
         Law::Cycloidal,
         Law::Poly345,
@@ -97,7 +110,7 @@ impl Law {
     /// Outside `[0, 1]` the law is clamped: `s = 0` below, `s = 1` above, all derivatives 0.
     /// At `u = 0` and `u = 1` the one-sided values from inside the rise are returned (e.g. the
     /// harmonic law's `s″(0) = π²/2`). A NaN `u` gives NaN.
-    pub fn eval(self, u: f64) -> Jet {
+    pub fn eval(&self, u: f64) -> Jet {
         if u < 0.0 {
             return Jet::new(0.0, 0.0, 0.0, 0.0);
         }
@@ -140,12 +153,36 @@ impl Law {
             }
             Law::ModifiedSine => mirrored(u, modified_sine_first_half),
             Law::ModifiedTrapezoid => mirrored(u, modified_trapezoid_first_half),
+            Law::Acceleration(a) => a.eval(u),
+        }
+    }
+
+    /// An acceleration-based law (shared behind an [`Arc`]).
+    pub fn acceleration(law: AccelerationLaw) -> Law {
+        Law::Acceleration(Arc::new(law))
+    }
+
+    /// The acceleration-based law inside, if this is one.
+    pub fn as_acceleration(&self) -> Option<&AccelerationLaw> {
+        match self {
+            Law::Acceleration(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    /// The time-reversed law `1 − s(1 − u)` (acceleration `−s″(1 − u)`): the law of a fall
+    /// that mirrors a rise. The closed-form laws are point-symmetric, so they are their own
+    /// reverse.
+    pub fn reversed(&self) -> Law {
+        match self {
+            Law::Acceleration(a) => Law::acceleration(a.reversed()),
+            other => other.clone(),
         }
     }
 
     /// The law's name as a spec writes it: `cycloidal`, `3-4-5`, `4-5-6-7`, `modified-sine`,
-    /// `modified-trapezoid`, `harmonic`.
-    pub fn name(self) -> &'static str {
+    /// `modified-trapezoid`, `harmonic`, `acceleration`.
+    pub fn name(&self) -> &'static str {
         match self {
             Law::Cycloidal => "cycloidal",
             Law::Poly345 => "3-4-5",
@@ -153,11 +190,13 @@ impl Law {
             Law::ModifiedSine => "modified-sine",
             Law::ModifiedTrapezoid => "modified-trapezoid",
             Law::Harmonic => "harmonic",
+            Law::Acceleration(_) => "acceleration",
         }
     }
 
-    /// The law's closed-form velocity, acceleration and jerk coefficients.
-    pub fn coefficients(self) -> LawCoefficients {
+    /// The law's velocity, acceleration and jerk coefficients: closed forms, or the exact
+    /// piecewise extremes of an acceleration-based law.
+    pub fn coefficients(&self) -> LawCoefficients {
         let sym = |cv: f64, ca: f64, cj: f64| LawCoefficients {
             cv,
             ca_max: ca,
@@ -177,36 +216,57 @@ impl Law {
                 sym(2.0, a, K_RAMP * a)
             }
             Law::Harmonic => sym(PI / 2.0, PI * PI / 2.0, PI * PI * PI / 2.0),
+            Law::Acceleration(a) => a.coefficients(),
         }
     }
 
     /// Whether the law starts and ends with zero acceleration, i.e. joins a dwell (or a law that
     /// also has this property) with continuous acceleration. False only for [`Law::Harmonic`].
-    pub fn zero_end_acceleration(self) -> bool {
+    pub fn zero_end_acceleration(&self) -> bool {
         !matches!(self, Law::Harmonic)
+    }
+
+    /// Whether the law also starts and ends with zero jerk, so that it joins a dwell with
+    /// continuous jerk (C3): [`Law::Poly4567`] and acceleration laws with [`EndJerk::Zero`].
+    pub fn zero_end_jerk(&self) -> bool {
+        match self {
+            Law::Poly4567 => true,
+            Law::Acceleration(a) => a.ends() == EndJerk::Zero,
+            _ => false,
+        }
     }
 
     /// Parses a law name for a given curve and segment, so that an unknown name is reported
     /// where it occurs.
     ///
-    /// Accepts the names of [`Law::name`], ignoring ASCII case and surrounding white space.
+    /// Accepts the names of [`Law::name`] of the closed-form laws, ignoring ASCII case and
+    /// surrounding white space.
     ///
     /// # Errors
     ///
-    /// [`SynthesisError::InputCurve`] for an unknown name; the reason lists the valid names.
+    /// [`SynthesisError::InputCurve`] for an unknown name (the reason lists the valid names)
+    /// and for `acceleration`, which needs control values ([`AccelerationLaw::new`]).
     pub fn parse(curve: &str, segment: Option<usize>, name: &str) -> Result<Law, SynthesisError> {
         let key = name.trim();
+        let fail = |reason: String| SynthesisError::InputCurve {
+            curve: curve.to_string(),
+            segment,
+            reason,
+        };
+        if key.eq_ignore_ascii_case("acceleration") {
+            return Err(fail(
+                "the acceleration law needs its control values (acceleration = [...])".to_string(),
+            ));
+        }
         Law::ALL
             .iter()
-            .copied()
             .find(|l| l.name().eq_ignore_ascii_case(key))
-            .ok_or_else(|| SynthesisError::InputCurve {
-                curve: curve.to_string(),
-                segment,
-                reason: format!(
-                    "unknown motion law \"{name}\"; valid laws are {}",
-                    Law::ALL.map(Law::name).join(", ")
-                ),
+            .cloned()
+            .ok_or_else(|| {
+                fail(format!(
+                    "unknown motion law \"{name}\"; valid laws are {}, acceleration",
+                    Law::ALL.map(|l| l.name()).join(", ")
+                ))
             })
     }
 }
@@ -214,6 +274,12 @@ impl Law {
 impl fmt::Display for Law {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+impl From<AccelerationLaw> for Law {
+    fn from(law: AccelerationLaw) -> Law {
+        Law::acceleration(law)
     }
 }
 
@@ -303,7 +369,7 @@ mod tests {
     use super::*;
 
     /// Where each law's extremes lie: (u of max s′, u of max s″, u of min s″, u of max |s‴|).
-    fn known_locations(law: Law) -> (f64, f64, f64, f64) {
+    fn known_locations(law: &Law) -> (f64, f64, f64, f64) {
         match law {
             Law::Cycloidal => (0.5, 0.25, 0.75, 0.0),
             Law::Poly345 => {
@@ -317,25 +383,26 @@ mod tests {
             Law::ModifiedSine => (0.5, 0.125, 0.875, 0.0),
             Law::ModifiedTrapezoid => (0.5, 0.25, 0.75, 0.0),
             Law::Harmonic => (0.5, 0.0, 1.0, 0.5),
+            Law::Acceleration(_) => unreachable!("not in Law::ALL"),
         }
     }
 
     /// DESIGN.md §7 as printed: (Cv, Ca, Cj), each with half a unit of its last printed digit.
-    fn design_table(law: Law) -> Option<[(f64, f64); 3]> {
+    fn design_table(law: &Law) -> Option<[(f64, f64); 3]> {
         match law {
             Law::Cycloidal => Some([(2.0, 0.0), (2.0 * PI, 0.0), (4.0 * PI * PI, 0.0)]),
             Law::Poly345 => Some([(1.875, 5e-4), (5.7735, 5e-5), (60.0, 0.0)]),
             Law::Poly4567 => Some([(2.1875, 5e-5), (7.5132, 5e-5), (52.5, 5e-2)]),
             Law::ModifiedSine => Some([(1.7596, 5e-5), (5.5280, 5e-5), (69.466, 5e-4)]),
             Law::ModifiedTrapezoid => Some([(2.0, 0.0), (4.8881, 5e-5), (61.426, 5e-4)]),
-            Law::Harmonic => None,
+            Law::Harmonic | Law::Acceleration(_) => None,
         }
     }
 
     #[test]
     fn closed_forms_match_the_design_table() {
         for law in Law::ALL {
-            let Some(table) = design_table(law) else {
+            let Some(table) = design_table(&law) else {
                 continue;
             };
             let c = law.coefficients();
@@ -353,7 +420,7 @@ mod tests {
     fn extremes_at_their_known_locations_equal_the_closed_forms() {
         for law in Law::ALL {
             let c = law.coefficients();
-            let (uv, ua, ub, uj) = known_locations(law);
+            let (uv, ua, ub, uj) = known_locations(&law);
             assert!((law.eval(uv).d1 - c.cv).abs() < 1e-9, "{law} cv");
             assert!((law.eval(ua).d2 - c.ca_max).abs() < 1e-9, "{law} ca_max");
             assert!((law.eval(ub).d2 - c.ca_min).abs() < 1e-9, "{law} ca_min");
@@ -458,7 +525,7 @@ mod tests {
     #[test]
     fn names_round_trip_and_unknown_names_list_the_valid_ones() {
         for law in Law::ALL {
-            assert_eq!(law.name().parse::<Law>(), Ok(law));
+            assert_eq!(law.name().parse::<Law>(), Ok(law.clone()));
             assert_eq!(law.to_string(), law.name());
         }
         assert_eq!(" Modified-Sine ".parse::<Law>(), Ok(Law::ModifiedSine));

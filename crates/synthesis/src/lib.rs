@@ -1,16 +1,20 @@
-//! Kinematic layout and synthesis of an HVVT valve train: input lift curves and motion laws,
+//! Kinematic layout and synthesis of an HVVT valve train: input lift curves and motion laws
+//! (closed-form ones and the acceleration-based law of [`accel`]), input-curve optimisation for
+//! the longest plateau under the acceleration, jerk and curvature limits ([`optimise`]),
 //! the working curve of the intermediate lever, the eccentric maximum lift from the zero-lift
 //! corners, and the cam and eccentric pitch curves and contours.
 //!
 //! Architecture invariant: no file formats and no I/O here; all quantities in mm and radians in
 //! the head frame of `../shared/DESIGN.md` §2.
 
+pub mod accel;
 mod design;
 pub mod disk;
 mod error;
 pub mod law;
 mod layout;
 pub mod lift;
+pub mod optimise;
 mod transfer;
 mod working;
 

@@ -26,7 +26,11 @@ const MIN_TABLE_POINTS: usize = 8;
 
 /// One segment of a lift curve given by segments. Durations are degrees of the disk's own
 /// angle and must be positive.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// A rise or fall takes any [`Law`], including an acceleration-based one
+/// ([`Law::Acceleration`]); a fall evaluates its law as given (`h = h₀ + Δ s(u)` with `Δ < 0`),
+/// so the fall mirroring a rise uses the rise's [`Law::reversed`].
+#[derive(Clone, Debug, PartialEq)]
 pub enum Segment {
     /// Holds the current lift (at zero lift: the base dwell; at the top: the plateau).
     Dwell {
@@ -71,8 +75,8 @@ impl Segment {
 
     /// The segment's motion law (`None` for a dwell or plateau).
     pub fn law(&self) -> Option<Law> {
-        match *self {
-            Segment::Rise { law, .. } | Segment::Fall { law, .. } => Some(law),
+        match self {
+            Segment::Rise { law, .. } | Segment::Fall { law, .. } => Some(law.clone()),
             Segment::Dwell { .. } | Segment::Plateau { .. } => None,
         }
     }
@@ -101,7 +105,7 @@ pub enum PieceKind {
 
 /// A stretch of a lift curve: `[start_rad, end_rad)` of the disk angle, lift from `from_mm` to
 /// `to_mm` (equal for a dwell).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Piece {
     /// Rise, fall or dwell.
     pub kind: PieceKind,
@@ -468,7 +472,7 @@ impl LiftCurve {
                 let Some(p) = pieces.get(i) else {
                     return Jet::new(f64::NAN, f64::NAN, f64::NAN, f64::NAN);
                 };
-                match p.law {
+                match &p.law {
                     None => Jet::new(p.from_mm, 0.0, 0.0, 0.0),
                     Some(law) => {
                         let beta = p.duration_rad();
@@ -570,7 +574,7 @@ impl LiftCurve {
             Repr::Segments { pieces, .. } => {
                 let (mut lo, mut hi) = (0.0f64, 0.0f64);
                 for p in pieces {
-                    if let Some(law) = p.law {
+                    if let Some(law) = &p.law {
                         let c = law.coefficients();
                         let beta = p.duration_rad();
                         let dh = p.to_mm - p.from_mm;
@@ -686,19 +690,19 @@ mod tests {
     const H: f64 = 9.0;
 
     /// Rise 120°, plateau 40°, fall 120°, base dwell 80°.
-    fn plateau_curve(rise: Law, fall: Law) -> LiftCurve {
+    fn plateau_curve(rise: &Law, fall: &Law) -> LiftCurve {
         LiftCurve::from_segments(
             "cam",
             H,
             &[
                 Segment::Rise {
-                    law: rise,
+                    law: rise.clone(),
                     duration_deg: 120.0,
                     to_mm: None,
                 },
                 Segment::Plateau { duration_deg: 40.0 },
                 Segment::Fall {
-                    law: fall,
+                    law: fall.clone(),
                     duration_deg: 120.0,
                     to_mm: None,
                 },
@@ -722,7 +726,7 @@ mod tests {
     #[test]
     fn segments_evaluate_to_the_scaled_law() {
         for law in Law::ALL {
-            let c = plateau_curve(law, law);
+            let c = plateau_curve(&law, &law);
             let beta = 120f64.to_radians();
             for k in 0..1000 {
                 let t = k as f64 / 1000.0 * TAU;
@@ -769,7 +773,7 @@ mod tests {
     #[test]
     fn joints_are_c1_and_c2_where_the_law_allows() {
         for law in Law::ALL {
-            let c = plateau_curve(law, law);
+            let c = plateau_curve(&law, &law);
             for p in c.pieces() {
                 let x = p.start_rad;
                 let (l, r) = (c.eval(x - 1e-11), c.eval(x + 1e-11));
@@ -787,7 +791,7 @@ mod tests {
     #[test]
     fn acceleration_extremes_are_v_ca_over_beta_squared() {
         for law in Law::ALL {
-            let c = plateau_curve(law, law);
+            let c = plateau_curve(&law, &law);
             let beta = 120f64.to_radians();
             let ca = law.coefficients().ca_max;
             let (lo, hi) = c.acceleration_extremes();
@@ -835,6 +839,54 @@ mod tests {
     }
 
     #[test]
+    fn an_acceleration_law_flank_is_exact_and_joins_c3() {
+        use crate::accel::{AccelerationLaw, EndJerk};
+        let a = AccelerationLaw::uniform(
+            &[2.0, 3.0, 2.0, -1.0, -1.0, -1.0, -1.0, -0.5],
+            EndJerk::Zero,
+        )
+        .expect("valid shape");
+        let rise = Law::acceleration(a);
+        let fall = rise.reversed();
+        let c = plateau_curve(&rise, &fall);
+        let beta = 120f64.to_radians();
+        // The rise is the law scaled; the fall its mirror image.
+        for k in 0..=400 {
+            let u = k as f64 / 400.0;
+            let s = rise.eval(u);
+            let g = c.eval(u * beta);
+            assert!(
+                (g.v - H * s.v).abs() < 1e-12 && (g.d2 - H * s.d2 / (beta * beta)).abs() < 1e-9
+            );
+            let m = c.eval(160f64.to_radians() + (1.0 - u) * beta);
+            assert!((m.v - H * s.v).abs() < 1e-11, "mirror at {u}");
+            assert!(
+                (m.d2 - H * s.d2 / (beta * beta)).abs() < 1e-9,
+                "mirror at {u}"
+            );
+        }
+        // Lift, velocity, acceleration and jerk continuous at every joint.
+        for p in c.pieces() {
+            let x = p.start_rad;
+            let (l, r) = (c.eval(x - 1e-11), c.eval(x + 1e-11));
+            assert!((l.v - r.v).abs() < 1e-9 && (l.d1 - r.d1).abs() < 1e-8);
+            assert!(
+                (l.d2 - r.d2).abs() < 1e-7 && (l.d3 - r.d3).abs() < 1e-6,
+                "at {x}"
+            );
+        }
+        let (lo, hi) = c.acceleration_extremes();
+        let k = rise.coefficients();
+        assert!((hi - H * k.ca_max / (beta * beta)).abs() < 1e-12);
+        assert!((lo - H * k.ca_min / (beta * beta)).abs() < 1e-12);
+        assert!(hi > 1.5 * lo.abs(), "asymmetric: {hi} vs {lo}");
+        assert_eq!(
+            c.pieces()[0].law.as_ref().map(|l| l.name()),
+            Some("acceleration")
+        );
+    }
+
+    #[test]
     fn a_second_event_curve_and_its_pieces() {
         let segs = [
             Segment::Rise {
@@ -873,14 +925,14 @@ mod tests {
             assert_eq!(w[0].to_mm, w[1].from_mm);
         }
         assert_eq!(
-            (p[3].kind, p[3].from_mm, p[3].to_mm, p[3].law),
+            (p[3].kind, p[3].from_mm, p[3].to_mm, p[3].law.clone()),
             (PieceKind::Rise, 0.0, 2.5, Some(Law::ModifiedSine))
         );
         assert!((p[3].start_rad - 230f64.to_radians()).abs() < 1e-15);
         assert!((c.eval(p[4].start_rad + 0.01).v - 2.5).abs() < 1e-15);
         assert!((c.eval(100f64.to_radians()).v - 10.0).abs() < 1e-12);
         assert!(c.plateaus().is_empty());
-        let q = plateau_curve(Law::Cycloidal, Law::Cycloidal).plateaus();
+        let q = plateau_curve(&Law::Cycloidal, &Law::Cycloidal).plateaus();
         assert_eq!(q.len(), 1);
         assert!((q[0].start_rad - 120f64.to_radians()).abs() < 1e-15);
         assert!((q[0].end_rad - 160f64.to_radians()).abs() < 1e-15);
@@ -891,7 +943,7 @@ mod tests {
         // 4-5-6-7 flanks: the curve is C3 with |h⁗| ≤ V·840/β⁴ (s⁗ peaks at 840 at the ends),
         // so the periodic cubic spline on uniform knots of spacing h is within
         // 5/384·h⁴·max|h⁗| (Hall's bound).
-        let c = plateau_curve(Law::Poly4567, Law::Poly4567);
+        let c = plateau_curve(&Law::Poly4567, &Law::Poly4567);
         let beta = 120f64.to_radians();
         let h4max = H * 840.0 / beta.powi(4);
         for step_deg in [0.5, 2.0, 10.0] {
