@@ -62,6 +62,9 @@ pub struct LimitsSpec {
     /// the roller's circle about the rocker pivot), degrees. Default 35 (the usual limit of a
     /// pivoting roller follower).
     pub pressure_angle_rocker: f64,
+    /// Smallest gap between a disk contour and the lever or rocker body, mm, checked where
+    /// the spec gives `lever.outline` / `rocker.outline`. Default 0.5.
+    pub clearance: f64,
     /// Phase range `[from, to]` over which the limits must hold, degrees. Default
     /// `simulation.phase`.
     pub phase: Option<[f64; 2]>,
@@ -82,6 +85,7 @@ impl Default for LimitsSpec {
             pressure_angle_cam: 30.0,
             pressure_angle_eccentric: 30.0,
             pressure_angle_rocker: 35.0,
+            clearance: 0.5,
             phase: None,
             phase_step: None,
         }
@@ -185,7 +189,8 @@ pub fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluation, AppE
         analysis::disk_curvature(&design.eccentric),
         wc,
     ];
-    let rows = limit_rows(&loaded.spec.limits, &runs, &sweeps, &curvature);
+    let mut rows = limit_rows(&loaded.spec.limits, &runs, &sweeps, &curvature);
+    rows.extend(clearance_rows(loaded, &design, &mech, &sweeps));
     Ok(Evaluation {
         design,
         mech,
@@ -387,6 +392,59 @@ fn limit_rows(
         Bound::Max,
         "deg",
     );
+    rows
+}
+
+/// One row per (disk, body outline) pair the spec gives: the smallest gap over the sweeps.
+fn clearance_rows(
+    loaded: &Loaded,
+    design: &Design,
+    mech: &Mechanism,
+    sweeps: &[Sweep],
+) -> Vec<LimitRow> {
+    use analysis::{Body, Disk};
+    let (lever, rocker) = loaded.outlines();
+    let contour = |p: &hvvt_synthesis::DiskProfile| -> Vec<hvvt_geometry::Point> {
+        // Every 5th synthesis sample (0.5° at the default step): chord error below 4e-4 mm.
+        p.samples
+            .iter()
+            .step_by(5)
+            .map(|s| p.contour_point(s.psi))
+            .collect()
+    };
+    let disks = [
+        ("cam", Disk::Cam, contour(&design.cam)),
+        ("eccentric", Disk::Eccentric, contour(&design.eccentric)),
+    ];
+    let bodies = [
+        ("lever", Body::Lever, lever),
+        ("rocker", Body::Rocker, rocker),
+    ];
+    let mut rows = Vec::new();
+    for (dname, disk, pts) in &disks {
+        for (bname, body, outline) in &bodies {
+            let Some(outline) = outline else { continue };
+            let Some(c) = analysis::clearance(mech, *disk, pts, *body, outline, sweeps) else {
+                continue;
+            };
+            rows.push(LimitRow {
+                name: format!("clearance.{dname}_{bname}"),
+                description: format!(
+                    "smallest gap between the {dname} contour and the {bname} body (0: they overlap)"
+                ),
+                value: Some(c.distance),
+                limit: loaded.spec.limits.clearance,
+                bound: Bound::Min,
+                unit: "mm",
+                at: format!(
+                    "cam angle {}, phase {}{}",
+                    deg(c.cam_angle.to_degrees()),
+                    deg(c.phase.to_degrees()),
+                    if c.overlap { " (overlap)" } else { "" }
+                ),
+            });
+        }
+    }
     rows
 }
 

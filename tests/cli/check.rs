@@ -28,7 +28,8 @@ fn reference_profile_passes_every_limit() {
     let out = hvvt(&["check", spec.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{text}");
-    assert!(text.contains("all 13 limits hold"), "{text}");
+    assert!(text.contains("all 15 limits hold"), "{text}");
+    assert!(text.contains("clearance.cam_lever"), "{text}");
     let json = hvvt(&["check", spec.to_str().unwrap(), "--json"]);
     assert_eq!(json.status.code(), Some(0));
     assert!(failing(&json).is_empty());
@@ -61,6 +62,7 @@ fn each_violating_fixture_names_its_limit() {
         ("check-concave.toml", "working_curve.concave"),
         ("check-pressure-angle.toml", "pressure_angle.rocker"),
         ("check-pressure-angle.toml", "pressure_angle.eccentric"),
+        ("check-clearance.toml", "clearance.cam_lever"),
     ] {
         let out = hvvt(&["check", &fixture(file)]);
         let text = String::from_utf8_lossy(&out.stdout);

@@ -120,9 +120,12 @@ fn body_pose(mech: &Mechanism, body: Body, state: &State) -> Rigid {
 /// # Tolerance
 ///
 /// Exact for the two polygons (parry2d's distance between segments). Against the real
-/// contour, the polygon's chord error enters once: with synthesis samples at 0.1° on a pitch
-/// radius up to 40 mm it is below 4 · 10⁻⁵ mm. The positions are the sweep's (its cam-angle
-/// step); between them the distance changes by at most the contour speed times half a step.
+/// contour the polygon's chord error enters once, ρ·Δψ²/8 for a contour of radius ρ sampled
+/// every Δψ (the check samples every 0.5°: below 4 · 10⁻⁴ mm for ρ ≤ 40 mm). Positions: a
+/// coarse pass every 1° of cam finds the closest approach of each sweep, which is then refined
+/// at every sweep position within ±2° of it. A second, separate near-miss more than 2° away
+/// whose gap is within the contour's travel over 1° (about 0.4 mm at 24 mm radius) of the
+/// coarse minimum can be missed; keep the limit that much above the smallest gap you accept.
 pub fn clearance(
     mech: &Mechanism,
     disk: Disk,
@@ -136,34 +139,74 @@ pub fn clearance(
     }
     let d = Outline::new(disk_contour);
     let b = Outline::new(outline);
+    let at = |sweep: &Sweep, k: usize| -> Option<Clearance> {
+        let (theta, state) = (sweep.cam_angle[k], &sweep.states[k]);
+        let dp = disk_pose(mech, disk, theta, sweep.phase)?;
+        let bp = body_pose(mech, body, state);
+        // Containment: a body vertex in the disk, or a disk vertex in the body (each in the
+        // other's frame).
+        let in_disk = dp.inverse().apply(bp.apply(b.points[0]));
+        let in_body = bp.inverse().apply(dp.apply(d.points[0]));
+        let contained = inside(&d.points, in_disk) || inside(&b.points, in_body);
+        let dist = if contained {
+            0.0
+        } else {
+            query::distance(&iso(dp), &d.line, &iso(bp), &b.line).unwrap_or(f64::NAN)
+        };
+        Some(Clearance {
+            distance: dist,
+            overlap: contained || dist <= 0.0,
+            cam_angle: theta,
+            phase: sweep.phase,
+        })
+    };
+    let better = |c: &Clearance, x: &Option<Clearance>| {
+        x.is_none_or(|x| c.distance < x.distance || c.distance.is_nan())
+    };
     let mut best: Option<Clearance> = None;
     for sweep in sweeps {
-        for (&theta, state) in sweep.cam_angle.iter().zip(&sweep.states) {
-            let dp = disk_pose(mech, disk, theta, sweep.phase)?;
-            let bp = body_pose(mech, body, state);
-            // Containment: a body vertex in the disk, or a disk vertex in the body (each in
-            // the other's frame).
-            let in_disk = dp.inverse().apply(bp.apply(b.points[0]));
-            let in_body = bp.inverse().apply(dp.apply(d.points[0]));
-            let contained = inside(&d.points, in_disk) || inside(&b.points, in_body);
-            let dist = if contained {
-                0.0
-            } else {
-                query::distance(&iso(dp), &d.line, &iso(bp), &b.line).unwrap_or(f64::NAN)
-            };
-            let c = Clearance {
-                distance: dist,
-                overlap: contained || dist <= 0.0,
-                cam_angle: theta,
-                phase: sweep.phase,
-            };
-            if best.is_none_or(|x| c.distance < x.distance || c.distance.is_nan()) {
+        let n = sweep.states.len();
+        if n == 0 {
+            continue;
+        }
+        // Coarse pass every `stride` positions (1° of cam), then every position within two
+        // strides of this sweep's coarse minimum.
+        let step = sweep
+            .cam_angle
+            .get(1)
+            .map_or(1.0, |a| a - sweep.cam_angle[0]);
+        let stride = ((COARSE_STEP / step).round() as usize).clamp(1, n);
+        let mut coarse: Option<(usize, Clearance)> = None;
+        for k in (0..n).step_by(stride) {
+            let c = at(sweep, k)?;
+            if coarse
+                .as_ref()
+                .is_none_or(|(_, x)| c.distance < x.distance || c.distance.is_nan())
+            {
+                coarse = Some((k, c));
+            }
+        }
+        let Some((k0, c0)) = coarse else { continue };
+        let mut local = Some(c0);
+        for j in 1..=2 * stride {
+            for k in [(k0 + j) % n, (k0 + n - j % n) % n] {
+                let c = at(sweep, k)?;
+                if better(&c, &local) {
+                    local = Some(c);
+                }
+            }
+        }
+        if let Some(c) = local {
+            if better(&c, &best) {
                 best = Some(c);
             }
         }
     }
     best
 }
+
+/// Cam-angle step of the coarse pass, radians (1°).
+const COARSE_STEP: f64 = std::f64::consts::PI / 180.0;
 
 #[cfg(test)]
 mod tests {
