@@ -191,6 +191,14 @@ pub fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluation, AppE
     ];
     let mut rows = limit_rows(&loaded.spec.limits, &runs, &sweeps, &curvature);
     rows.extend(clearance_rows(loaded, &design, &mech, &sweeps));
+    if design.layout.static_eccentric.is_some() {
+        // A static eccentric is swept over its control angle, not a phase.
+        for r in &mut rows {
+            r.at =
+                r.at.replace(", phase ", ", control angle ")
+                    .replace("(phase ", "(control angle ");
+        }
+    }
     Ok(Evaluation {
         design,
         mech,
@@ -572,8 +580,13 @@ pub fn run(loaded: &Loaded, json: bool) -> Result<ExitCode, AppError> {
         println!("{}", json_report(loaded, &ev)?);
     } else {
         let phases = &ev.settings.phases_deg;
+        let (over, unit) = if ev.design.layout.static_eccentric.is_some() {
+            ("control angle", "control angles")
+        } else {
+            ("phase", "phases")
+        };
         println!(
-            "{}: limits over phase {}..{} ({} phases), cam-angle step {}°",
+            "{}: limits over {over} {}..{} ({} {unit}), cam-angle step {}°",
             loaded.design_id(),
             deg(phases.first().copied().unwrap_or(0.0)),
             deg(phases.last().copied().unwrap_or(0.0)),

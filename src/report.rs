@@ -531,7 +531,13 @@ fn layout_drawing(ev: &Evaluation, phase: f64, theta: f64) -> String {
             .collect()
     };
     let turn_c = l.cam.sense.sign() * theta;
-    let turn_e = l.eccentric.sense.sign() * (theta + phase);
+    // A rotating eccentric turns with the cam (θ_e = θ + φ); a static one only by its
+    // control angle.
+    let turn_e = if l.static_eccentric.is_some() {
+        l.eccentric.sense.sign() * phase
+    } else {
+        l.eccentric.sense.sign() * (theta + phase)
+    };
     let cam = disk(&d.cam, l.cam.center, turn_c);
     let ecc = disk(&d.eccentric, l.eccentric.center, turn_e);
     let mut body = String::new();
