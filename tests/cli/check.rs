@@ -77,3 +77,65 @@ fn each_violating_fixture_names_its_limit() {
         assert!(failing(&json).iter().any(|n| n == limit), "{file}");
     }
 }
+
+/// Distance from `p` to the segment `a`–`b`.
+fn to_segment(p: hvvt_geometry::Point, a: hvvt_geometry::Point, b: hvvt_geometry::Point) -> f64 {
+    let (ab, ap) = (b - a, p - a);
+    let t = (ap.dot(ab) / ab.dot(ab)).clamp(0.0, 1.0);
+    (ap - ab * t).length()
+}
+
+#[test]
+fn clearance_matches_a_brute_force_polygon_distance() {
+    // Second method for the parry2d figure: vertex-to-segment distances both ways (exact for
+    // two polygons that do not cross), at every 0.1° of cam at the phase the check names.
+    let out = hvvt(&[
+        "check",
+        profile("opening-duration.toml").to_str().unwrap(),
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let row = v["limits"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["name"] == "clearance.cam_lever")
+        .unwrap()
+        .clone();
+    let reported = row["value"].as_f64().unwrap();
+    assert!(
+        row["where"].as_str().unwrap().contains("phase 85.0°"),
+        "{row}"
+    );
+    let (design, mech) = crate::reference();
+    let loaded = hvvt::spec::Loaded::read(&profile("opening-duration.toml")).unwrap();
+    let body = loaded.outlines().0.unwrap();
+    let cam: Vec<_> = design
+        .cam
+        .samples
+        .iter()
+        .step_by(5)
+        .map(|s| design.cam.contour_point(s.psi))
+        .collect();
+    let sweep =
+        hvvt_kinematics::analysis::sweep(mech, 85f64.to_radians(), 0.1f64.to_radians()).unwrap();
+    let l = &mech.layout;
+    let mut brute = f64::INFINITY;
+    for (&theta, state) in sweep.cam_angle.iter().zip(&sweep.states) {
+        let turn = l.cam.sense.sign() * theta;
+        let disk: Vec<_> = cam
+            .iter()
+            .map(|p| l.cam.center + p.to_vec2().rotate(turn))
+            .collect();
+        let b: Vec<_> = body.iter().map(|&p| state.pose.apply(p)).collect();
+        for (poly, other) in [(&disk, &b), (&b, &disk)] {
+            for &p in poly.iter() {
+                for k in 0..other.len() {
+                    brute = brute.min(to_segment(p, other[k], other[(k + 1) % other.len()]));
+                }
+            }
+        }
+    }
+    eprintln!("clearance cam/lever: check {reported:.6} mm, brute force {brute:.6} mm");
+    assert!((reported - brute).abs() < 1e-6, "{reported} vs {brute}");
+}
