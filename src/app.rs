@@ -123,6 +123,22 @@ pub fn run() -> Result<ExitCode, AppError> {
         } => {
             return crate::compare::run(&a, &b, &output, json, at_lift);
         }
+        Command::Optimise {
+            spec,
+            curve,
+            event,
+            law,
+            json,
+        } => {
+            let loaded = Loaded::read(&spec)?;
+            let flags = crate::optimise::Flags {
+                curve,
+                event,
+                law,
+                json,
+            };
+            return crate::optimise::run(&loaded, &flags);
+        }
         Command::Demo { output } => {
             let loaded = Loaded::parse(
                 Path::new("profiles/opening-duration.toml (embedded)"),

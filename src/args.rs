@@ -109,6 +109,28 @@ pub enum Command {
         #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
         at_lift: f64,
     },
+    /// Optimise one input curve: the longest plateau its event allows under the spec's limits
+    /// (acc_max, acc_min, jerk_max; [optimise] table); prints rise, plateau, fall, every bound
+    /// with the active one, and the segments to paste into [cam.lift] or [eccentric.lift].
+    Optimise {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// The input curve: cam or eccentric (default: optimise.curve, else cam).
+        #[arg(long)]
+        curve: Option<String>,
+        /// Rise + plateau + fall in degrees of the disk's angle (default: optimise.event, else
+        /// the curve's current event).
+        #[arg(long, allow_hyphen_values = true)]
+        event: Option<f64>,
+        /// The law: acceleration (an optimised acceleration spline), best (the best
+        /// closed-form law) or a law name such as 4-5-6-7 (default: optimise.law, else
+        /// acceleration).
+        #[arg(long)]
+        law: Option<String>,
+        /// Print the result as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run the whole pipeline on the embedded reference design and write every output.
     Demo {
         /// Output directory.

@@ -8,5 +8,6 @@ pub mod app;
 mod args;
 mod check;
 pub mod compare;
+pub mod optimise;
 mod report;
 pub mod spec;

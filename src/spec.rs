@@ -7,7 +7,7 @@
 #![allow(missing_docs)]
 
 use hvvt_geometry::{Point, Vec2};
-use hvvt_synthesis::law::Law;
+use hvvt_synthesis::law::{AccelerationLaw, EndJerk, Law};
 use hvvt_synthesis::lift::{LiftCurve, Segment};
 use hvvt_synthesis::{DesignInput, Disk, LayoutInput, Rocker, Sense, SynthesisError, Transfer};
 use serde::Deserialize;
@@ -49,6 +49,31 @@ pub struct Spec {
     pub export: ExportSpec,
     #[serde(default)]
     pub limits: crate::check::LimitsSpec,
+    #[serde(default)]
+    pub optimise: OptimiseSpec,
+}
+
+/// `[optimise]`: the settings of `hvvt optimise` (every field optional; the command-line flags
+/// override them). docs/spec.md.
+#[derive(Debug, Deserialize, Default, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OptimiseSpec {
+    /// `"cam"` (default) or `"eccentric"`.
+    pub curve: Option<String>,
+    /// Rise + plateau + fall, degrees of the disk's angle.
+    pub event: Option<f64>,
+    /// `"acceleration"` (default), `"best"` or a closed-form law name.
+    pub law: Option<String>,
+    /// Knot intervals of the positive lobe of the acceleration law (default 4).
+    pub positive_intervals: Option<usize>,
+    /// Knot intervals of the negative lobe of the acceleration law (default 8).
+    pub negative_intervals: Option<usize>,
+    /// `"acceleration"` (C2 joints, default) or `"jerk"` (C3 joints).
+    pub continuity: Option<String>,
+    /// Smallest convex pitch radius of curvature, mm, in the radial roller follower model.
+    pub min_pitch_radius: Option<f64>,
+    /// Relative tolerance on the flank duration (default 1e-10).
+    pub tolerance: Option<f64>,
 }
 
 #[derive(Debug, Deserialize, Default)]
@@ -140,11 +165,21 @@ pub enum SegmentSpec {
         law: String,
         duration: f64,
         to: Option<f64>,
+        /// With `law = "acceleration"`: the valve acceleration's control values in time order
+        /// (only the shape matters; each sign group is rescaled so that the lift closes).
+        acceleration: Option<Vec<f64>>,
+        /// With `law = "acceleration"`: the interior knots in (0, 1); default uniform.
+        knots: Option<Vec<f64>>,
+        /// With `law = "acceleration"`: `"zero"` (default) or `"free"`.
+        end_jerk: Option<String>,
     },
     Fall {
         law: String,
         duration: f64,
         to: Option<f64>,
+        acceleration: Option<Vec<f64>>,
+        knots: Option<Vec<f64>>,
+        end_jerk: Option<String>,
     },
     Plateau {
         duration: f64,
@@ -666,6 +701,77 @@ impl Loaded {
         }
     }
 
+    /// The law of segment `i` of curve `name`: a closed-form law by name, or with
+    /// `law = "acceleration"` an [`AccelerationLaw`] from the valve acceleration's shape
+    /// (`acceleration`, `knots`, `end_jerk`; those three apply to that law only).
+    #[allow(clippy::too_many_arguments)]
+    fn segment_law(
+        &self,
+        name: &str,
+        i: usize,
+        law: &str,
+        acceleration: &Option<Vec<f64>>,
+        knots: &Option<Vec<f64>>,
+        end_jerk: &Option<String>,
+        fall: bool,
+    ) -> Result<Law, SpecError> {
+        let field = |f: &str| format!("{name}.lift.segments[{i}].{f}");
+        let is_acc = law.trim().eq_ignore_ascii_case("acceleration");
+        let Some(shape) = acceleration else {
+            if is_acc {
+                return Err(self.error(
+                    &field("acceleration"),
+                    "missing: law = \"acceleration\" needs the valve acceleration's control \
+                     values in time order, acceleration = [...] (mm/rad², only the shape \
+                     matters)",
+                ));
+            }
+            for (f, given) in [("knots", knots.is_some()), ("end_jerk", end_jerk.is_some())] {
+                if given {
+                    return Err(self.error(
+                        &field(f),
+                        format!(
+                            "applies only with law = \"acceleration\" (and acceleration = \
+                             [...]), not with law = \"{law}\""
+                        ),
+                    ));
+                }
+            }
+            return Law::parse(name, Some(i), law).map_err(|e| self.synthesis_error(&e));
+        };
+        if !is_acc {
+            return Err(self.error(
+                &field("acceleration"),
+                format!("control values need law = \"acceleration\", not law = \"{law}\""),
+            ));
+        }
+        let ends = match end_jerk.as_deref().map(str::trim) {
+            None => EndJerk::Zero,
+            Some(e) if e.eq_ignore_ascii_case("zero") => EndJerk::Zero,
+            Some(e) if e.eq_ignore_ascii_case("free") => EndJerk::Free,
+            Some(other) => {
+                return Err(self.error(
+                    &field("end_jerk"),
+                    format!("unknown end condition \"{other}\" (use \"zero\" or \"free\")"),
+                ))
+            }
+        };
+        AccelerationLaw::from_valve_shape(knots.as_deref(), shape, ends, fall)
+            .map(Law::acceleration)
+            .map_err(|e| match e {
+                SynthesisError::InputCurve { reason, .. } => {
+                    // Knot errors name the knots; every other the control values.
+                    let f = if knots.is_some() && reason.contains("knot") {
+                        "knots"
+                    } else {
+                        "acceleration"
+                    };
+                    self.error(&field(f), reason)
+                }
+                other => self.synthesis_error(&other.located(name, Some(i))),
+            })
+    }
+
     fn lift_curve(&self, name: &str, l: &LiftSpec, vmax: f64) -> Result<LiftCurve, SpecError> {
         match (&l.segments, &l.table) {
             (Some(_), Some(_)) => Err(self.error(
@@ -679,16 +785,24 @@ impl Loaded {
             (Some(segs), None) => {
                 let mut out = Vec::with_capacity(segs.len());
                 for (i, sg) in segs.iter().enumerate() {
-                    let law = |n: &str| {
-                        Law::parse(name, Some(i), n).map_err(|e| self.synthesis_error(&e))
-                    };
                     out.push(match sg {
                         SegmentSpec::Rise {
                             law: n,
                             duration,
                             to,
+                            acceleration,
+                            knots,
+                            end_jerk,
                         } => Segment::Rise {
-                            law: law(n)?,
+                            law: self.segment_law(
+                                name,
+                                i,
+                                n,
+                                acceleration,
+                                knots,
+                                end_jerk,
+                                false,
+                            )?,
                             duration_deg: *duration,
                             to_mm: *to,
                         },
@@ -696,8 +810,19 @@ impl Loaded {
                             law: n,
                             duration,
                             to,
+                            acceleration,
+                            knots,
+                            end_jerk,
                         } => Segment::Fall {
-                            law: law(n)?,
+                            law: self.segment_law(
+                                name,
+                                i,
+                                n,
+                                acceleration,
+                                knots,
+                                end_jerk,
+                                true,
+                            )?,
                             duration_deg: *duration,
                             to_mm: *to,
                         },

@@ -1,0 +1,776 @@
+//! `hvvt optimise`: the longest plateau one input curve's event allows under the spec's
+//! `[limits]` (`acc_max`, `acc_min`, `jerk_max`) and the optional `[optimise]` table, with the
+//! optimum printed as ready-to-paste `[cam.lift]` / `[eccentric.lift]` segments.
+//!
+//! The optimiser is `hvvt_synthesis::optimise`: a closed-form law (`--law 4-5-6-7`), the best
+//! closed-form law (`--law best`) or an acceleration-spline law whose shape is optimised
+//! (`--law acceleration`, the default). The fall is the mirrored rise.
+//!
+//! Settings: each flag overrides the `[optimise]` field of the same name; the event (rise +
+//! plateau + fall, degrees of the disk's own angle) defaults to the chosen curve's current one,
+//! and the base dwell before its rise is kept.
+
+use crate::app::AppError;
+use crate::spec::{Loaded, SegmentSpec};
+use hvvt_export::table::to_json;
+use hvvt_synthesis::law::{EndJerk, Law};
+use hvvt_synthesis::optimise::{
+    optimise_acceleration, optimise_best_standard, optimise_law, AccelerationFamily, Budget,
+    Continuity, Limits, OptimiseError, Optimum, PitchCurvature, Progress, SolveOptions,
+};
+use serde_json::json;
+use std::io::Write;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+/// Least time between two progress lines on stderr.
+const PROGRESS_INTERVAL: Duration = Duration::from_millis(250);
+
+/// Progress is shown only for a solve that runs longer than this.
+const PROGRESS_AFTER: Duration = Duration::from_secs(1);
+
+/// Iteration cap of a solve: ten times the library's default, so that the default family
+/// reaches the default tolerance under the spec's jerk limit (about 30 000 iterations) and finer
+/// families have room.
+const MAX_ITERATIONS: usize = 200_000;
+
+/// Micro-degrees per degree: the pasted durations are exact decimals of 1e-6°.
+const MICRO: f64 = 1e6;
+
+/// The command-line flags of `hvvt optimise` (each overrides the `[optimise]` field).
+#[derive(Clone, Debug, Default)]
+pub struct Flags {
+    /// `--curve cam|eccentric`.
+    pub curve: Option<String>,
+    /// `--event DEG`.
+    pub event: Option<f64>,
+    /// `--law acceleration|best|<law name>`.
+    pub law: Option<String>,
+    /// `--json`.
+    pub json: bool,
+}
+
+/// Which input curve to optimise.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Curve {
+    /// The cam's input curve, `[cam.lift]`.
+    Cam,
+    /// The eccentric's input curve, `[eccentric.lift]`.
+    Eccentric,
+}
+
+impl Curve {
+    /// `cam` or `eccentric`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Curve::Cam => "cam",
+            Curve::Eccentric => "eccentric",
+        }
+    }
+}
+
+/// The law to optimise with.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LawChoice {
+    /// An acceleration-spline law of a family, its shape optimised.
+    Acceleration(AccelerationFamily),
+    /// The best closed-form law meeting the continuity.
+    Best,
+    /// One closed-form law.
+    Named(Law),
+}
+
+/// Where a setting came from, for messages: a flag or a spec field (or its default).
+#[derive(Clone, Debug)]
+struct Origin {
+    /// `--event 10` when the flag gave it, else `None`.
+    flag: Option<String>,
+    /// The spec field, e.g. `optimise.event`.
+    field: &'static str,
+    /// A note on a default, e.g. `(default: cam.lift rise + plateau + fall)`.
+    note: String,
+}
+
+impl Origin {
+    fn new<T: std::fmt::Display>(flag: &str, cli: Option<T>, field: &'static str) -> Origin {
+        Origin {
+            flag: cli.map(|v| format!("{flag} {v}")),
+            field,
+            note: String::new(),
+        }
+    }
+
+    fn error(&self, loaded: &Loaded, reason: impl std::fmt::Display) -> AppError {
+        match &self.flag {
+            Some(f) => AppError(format!("{f}: {reason}")),
+            None if self.note.is_empty() => AppError::from(loaded.error(self.field, reason)),
+            None => AppError::from(
+                loaded.error(self.field, format!("{} {reason}", self.note.trim_end())),
+            ),
+        }
+    }
+}
+
+/// The resolved settings of one optimisation.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// The curve.
+    pub curve: Curve,
+    /// The law.
+    pub law: LawChoice,
+    /// Lift and event.
+    pub budget: Budget,
+    /// Base dwell before the rise, degrees (kept from the curve; 0 for a table).
+    pub lead_deg: f64,
+    /// The limits.
+    pub limits: Limits,
+    /// Solver options.
+    pub options: SolveOptions,
+    event: Origin,
+    law_origin: Origin,
+    pitch_origin: Origin,
+    tolerance_origin: Origin,
+    family_origin: Origin,
+    continuity_origin: Origin,
+}
+
+/// The event of a segment list: (base dwell before the rise, rise + plateau + fall), when the
+/// curve is one event (dwells, one rise to the maximum, plateaus, one fall to 0, dwells).
+fn event_of(segs: &[SegmentSpec], vmax: f64) -> Result<(f64, f64), String> {
+    let rises = segs
+        .iter()
+        .filter(|s| matches!(s, SegmentSpec::Rise { .. }))
+        .count();
+    let falls = segs
+        .iter()
+        .filter(|s| matches!(s, SegmentSpec::Fall { .. }))
+        .count();
+    if rises != 1 || falls != 1 {
+        return Err(format!(
+            "the curve has {rises} rises and {falls} falls, not one event (rise, plateau, fall)"
+        ));
+    }
+    let dur = |s: &SegmentSpec| match s {
+        SegmentSpec::Rise { duration, .. }
+        | SegmentSpec::Fall { duration, .. }
+        | SegmentSpec::Plateau { duration }
+        | SegmentSpec::Dwell { duration } => *duration,
+    };
+    let first = segs
+        .iter()
+        .position(|s| matches!(s, SegmentSpec::Rise { .. }))
+        .unwrap_or(0);
+    let last = segs
+        .iter()
+        .position(|s| matches!(s, SegmentSpec::Fall { .. }))
+        .unwrap_or(0);
+    if last < first {
+        return Err("the curve falls before it rises".to_string());
+    }
+    if let SegmentSpec::Rise { to: Some(t), .. } = &segs[first] {
+        if (t - vmax).abs() > 1e-9 {
+            return Err(format!(
+                "its rise goes to {t} mm, not to the valve's maximum lift {vmax} mm"
+            ));
+        }
+    }
+    if let SegmentSpec::Fall { to: Some(t), .. } = &segs[last] {
+        if t.abs() > 1e-9 {
+            return Err(format!("its fall goes to {t} mm, not to 0"));
+        }
+    }
+    let lead: f64 = segs[..first].iter().map(dur).sum();
+    let event: f64 = segs[first..=last].iter().map(dur).sum();
+    Ok((lead, event))
+}
+
+impl Settings {
+    /// Resolves the flags over the spec's `[optimise]` and `[limits]` tables.
+    ///
+    /// # Errors
+    ///
+    /// A message naming the flag or the spec field (file:line:column).
+    pub fn resolve(loaded: &Loaded, flags: &Flags) -> Result<Settings, AppError> {
+        let spec = &loaded.spec;
+        let o = &spec.optimise;
+        // Curve.
+        let curve_origin = Origin::new("--curve", flags.curve.as_deref(), "optimise.curve");
+        let curve_name = flags
+            .curve
+            .as_deref()
+            .or(o.curve.as_deref())
+            .unwrap_or("cam");
+        let curve = match curve_name.trim().to_ascii_lowercase().as_str() {
+            "cam" => Curve::Cam,
+            "eccentric" => Curve::Eccentric,
+            other => {
+                return Err(curve_origin.error(
+                    loaded,
+                    format!("unknown curve \"{other}\" (use \"cam\" or \"eccentric\")"),
+                ))
+            }
+        };
+        if curve == Curve::Eccentric && loaded.is_static() {
+            return Err(curve_origin.error(
+                loaded,
+                "a static eccentric (kind = \"static\") has no input curve to optimise",
+            ));
+        }
+        let (lift_spec, base_radius, roller_radius) = match curve {
+            Curve::Cam => (
+                Some(&spec.cam.lift),
+                Some(spec.cam.base_radius),
+                spec.cam.roller_radius,
+            ),
+            Curve::Eccentric => (
+                spec.eccentric.lift.as_ref(),
+                spec.eccentric.base_radius,
+                spec.eccentric.roller_radius,
+            ),
+        };
+        let vmax = spec.valve.max_lift;
+        // Event: flag, [optimise], or the curve's own.
+        let mut event = Origin::new("--event", flags.event, "optimise.event");
+        let own = match lift_spec.and_then(|l| l.segments.as_deref()) {
+            Some(segs) => event_of(segs, vmax),
+            None => Err("the curve is a table, not segments".to_string()),
+        };
+        let (lead_deg, event_deg) = match flags.event.or(o.event) {
+            Some(e) => (own.as_ref().map_or(0.0, |x| x.0), e),
+            None => match &own {
+                Ok((lead, e)) => {
+                    event.note = format!(
+                        "(default: {}.lift rise + plateau + fall = {e}°)",
+                        curve.name()
+                    );
+                    (*lead, *e)
+                }
+                Err(why) => {
+                    return Err(event.error(
+                        loaded,
+                        format!(
+                            "missing, and {}.lift gives none: {why}; give --event or \
+                             optimise.event (rise + plateau + fall, degrees)",
+                            curve.name()
+                        ),
+                    ))
+                }
+            },
+        };
+        if !(event_deg.is_finite() && event_deg > 0.0 && event_deg <= 360.0) {
+            return Err(event.error(loaded, format!("{event_deg}° must lie within (0°, 360°]")));
+        }
+        if lead_deg + event_deg > 360.0 + 1e-9 {
+            return Err(event.error(
+                loaded,
+                format!(
+                    "{event_deg}° after the {lead_deg}° base dwell before the rise runs past 360°"
+                ),
+            ));
+        }
+        // Continuity and family.
+        let continuity_origin = Origin::new::<&str>("", None, "optimise.continuity");
+        let continuity = match o.continuity.as_deref().map(str::trim) {
+            None => Continuity::Acceleration,
+            Some(c) if c.eq_ignore_ascii_case("acceleration") => Continuity::Acceleration,
+            Some(c) if c.eq_ignore_ascii_case("jerk") => Continuity::Jerk,
+            Some(other) => {
+                return Err(continuity_origin.error(
+                    loaded,
+                    format!(
+                        "unknown continuity \"{other}\" (use \"acceleration\": zero end \
+                         acceleration, C2 joints; or \"jerk\": zero end jerk too, C3)"
+                    ),
+                ))
+            }
+        };
+        let family_origin = Origin::new::<&str>("", None, "optimise.positive_intervals");
+        let mut family = AccelerationFamily::default();
+        for (field, given, slot) in [
+            (
+                "optimise.positive_intervals",
+                o.positive_intervals,
+                &mut family.positive_intervals,
+            ),
+            (
+                "optimise.negative_intervals",
+                o.negative_intervals,
+                &mut family.negative_intervals,
+            ),
+        ] {
+            if let Some(n) = given {
+                if !(2..=64).contains(&n) {
+                    return Err(AppError::from(loaded.error(
+                        field,
+                        format!("{n} knot intervals: each lobe needs 2 to 64"),
+                    )));
+                }
+                *slot = n;
+            }
+        }
+        family.ends = EndJerk::Zero;
+        // Law.
+        let law_origin = Origin::new("--law", flags.law.as_deref(), "optimise.law");
+        let law_name = flags
+            .law
+            .as_deref()
+            .or(o.law.as_deref())
+            .unwrap_or("acceleration");
+        let key = law_name.trim();
+        let law = if key.eq_ignore_ascii_case("acceleration") {
+            LawChoice::Acceleration(family)
+        } else if key.eq_ignore_ascii_case("best") {
+            LawChoice::Best
+        } else {
+            match Law::parse("optimise", None, key) {
+                Ok(l) => LawChoice::Named(l),
+                Err(_) => {
+                    return Err(law_origin.error(
+                        loaded,
+                        format!(
+                            "unknown law \"{key}\" (use acceleration, best, {})",
+                            Law::ALL.map(|l| l.name()).join(", ")
+                        ),
+                    ))
+                }
+            }
+        };
+        // Limits.
+        let lim = &spec.limits;
+        let pitch_origin = Origin::new::<&str>("", None, "optimise.min_pitch_radius");
+        let pitch = match o.min_pitch_radius {
+            None => None,
+            Some(r) => {
+                let Some(base) = base_radius else {
+                    return Err(
+                        pitch_origin.error(loaded, format!("needs {}.base_radius", curve.name()))
+                    );
+                };
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(pitch_origin
+                        .error(loaded, format!("must be a positive length in mm, not {r}")));
+                }
+                Some(PitchCurvature {
+                    base_radius: base + roller_radius,
+                    min_radius: r,
+                })
+            }
+        };
+        let limits = Limits {
+            acc_max: lim.acc_max,
+            acc_min: lim.acc_min,
+            jerk_max: Some(lim.jerk_max),
+            pitch,
+            continuity,
+        };
+        let tolerance_origin = Origin::new::<&str>("", None, "optimise.tolerance");
+        let mut options = SolveOptions {
+            progress_interval: PROGRESS_INTERVAL,
+            max_iterations: MAX_ITERATIONS,
+            ..SolveOptions::default()
+        };
+        if let Some(t) = o.tolerance {
+            options.tolerance = t;
+        }
+        Ok(Settings {
+            curve,
+            law,
+            budget: Budget {
+                lift_mm: vmax,
+                event_deg,
+            },
+            lead_deg,
+            limits,
+            options,
+            event,
+            law_origin,
+            pitch_origin,
+            tolerance_origin,
+            family_origin,
+            continuity_origin,
+        })
+    }
+
+    /// The optimiser's error, naming the flag or field it is about.
+    fn error(&self, loaded: &Loaded, e: &OptimiseError) -> AppError {
+        match e {
+            OptimiseError::Input { field, reason } => match *field {
+                "limits.acc_max" | "limits.acc_min" | "limits.jerk_max" => {
+                    AppError::from(loaded.error(field, reason))
+                }
+                "budget.event_deg" => self.event.error(loaded, reason),
+                "budget.lift_mm" => AppError::from(loaded.error("valve.max_lift", reason)),
+                "options.tolerance" => self.tolerance_origin.error(loaded, reason),
+                "law" => self.law_origin.error(loaded, reason),
+                "family.ends" => self.continuity_origin.error(loaded, reason),
+                f if f.starts_with("limits.pitch") => self.pitch_origin.error(loaded, reason),
+                f if f.starts_with("family") => self.family_origin.error(loaded, reason),
+                f => AppError(format!("{}: optimise: {f}: {reason}", loaded.locate(f))),
+            },
+            OptimiseError::Infeasible { reason, .. } if reason.contains("pitch") => {
+                self.pitch_origin.error(loaded, e)
+            }
+            OptimiseError::Infeasible { .. } => self.event.error(loaded, e),
+            OptimiseError::NotConverged { .. } => self.tolerance_origin.error(
+                loaded,
+                format!("{e} (loosen optimise.tolerance or use fewer knot intervals)"),
+            ),
+        }
+    }
+
+    /// A description of the law choice, e.g. `acceleration (4 + 8 knot intervals, zero end
+    /// jerk)`.
+    pub fn law_description(&self) -> String {
+        match &self.law {
+            LawChoice::Acceleration(f) => format!(
+                "acceleration spline ({} + {} knot intervals, zero end jerk)",
+                f.positive_intervals, f.negative_intervals
+            ),
+            LawChoice::Best => "best closed-form law".to_string(),
+            LawChoice::Named(l) => l.name().to_string(),
+        }
+    }
+}
+
+/// The quick lower bound no law beats: bang-bang acceleration at both limits (infinite jerk),
+/// `β² ≥ 2H(1/a_max + 1/|a_min|)`, per flank in degrees; `None` when the limits are not valid
+/// (the optimiser then says why).
+fn bang_bang_deg(budget: &Budget, limits: &Limits) -> Option<f64> {
+    let (a, b) = (limits.acc_max, limits.acc_min);
+    if !(a.is_finite() && a > 0.0 && b.is_finite() && b < 0.0 && budget.lift_mm > 0.0) {
+        return None;
+    }
+    Some(
+        (2.0 * budget.lift_mm * (1.0 / a + 1.0 / b.abs()))
+            .sqrt()
+            .to_degrees(),
+    )
+}
+
+/// Runs the optimisation, with progress lines on stderr for a solve longer than a second.
+///
+/// # Errors
+///
+/// The optimiser's error, naming the flag or field.
+pub fn optimise(loaded: &Loaded, s: &Settings) -> Result<(Optimum, Duration), AppError> {
+    // An acceleration law is shaped by many evaluations before the budget is looked at; refuse
+    // a budget that not even bang-bang flanks fit at once.
+    if let (LawChoice::Acceleration(_), Some(bb)) = (&s.law, bang_bang_deg(&s.budget, &s.limits)) {
+        if 2.0 * bb >= s.budget.event_deg {
+            let e = OptimiseError::Infeasible {
+                reason: format!(
+                    "no law fits: even bang-bang acceleration at acc_max and acc_min needs \
+                     {bb:.4}° per flank"
+                ),
+                needed_deg: Some(2.0 * bb),
+                budget_deg: s.budget.event_deg,
+            };
+            return Err(s.error(loaded, &e));
+        }
+    }
+    let start = Instant::now();
+    let mut stderr = std::io::stderr();
+    let mut cb = |p: Progress| {
+        let t = start.elapsed();
+        if t < PROGRESS_AFTER {
+            return;
+        }
+        let _ = writeln!(
+            stderr,
+            "optimise: {:>5.1} s  iteration {:>6}  evaluations {:>6}  best flank {:.6}°  plateau {:.6}°{}",
+            t.as_secs_f64(),
+            p.iteration,
+            p.evaluations,
+            p.best_flank_deg,
+            p.best_plateau_deg,
+            if p.done { "  (done)" } else { "" }
+        );
+    };
+    let r = match &s.law {
+        LawChoice::Acceleration(f) => {
+            optimise_acceleration(f, &s.budget, &s.limits, &s.options, Some(&mut cb))
+        }
+        LawChoice::Best => optimise_best_standard(&s.budget, &s.limits, &s.options, Some(&mut cb)),
+        LawChoice::Named(l) => optimise_law(l, &s.budget, &s.limits, &s.options, Some(&mut cb)),
+    };
+    let elapsed = start.elapsed();
+    r.map(|o| (o, elapsed)).map_err(|e| s.error(loaded, &e))
+}
+
+/// A float as TOML: shortest round-trip decimal, always with a decimal point.
+fn toml_f64(x: f64) -> String {
+    let s = format!("{}", x + 0.0);
+    if s.contains(['.', 'e', 'E', 'i', 'N']) {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// Micro-degrees as an exact decimal of degrees.
+fn micro_deg(u: i64) -> String {
+    let sign = if u < 0 { "-" } else { "" };
+    let a = u.unsigned_abs();
+    format!("{sign}{}.{:06}", a / 1_000_000, a % 1_000_000)
+}
+
+/// One pasted segment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PasteSegment {
+    /// `dwell`, `rise`, `plateau`, `fall`.
+    pub kind: &'static str,
+    /// Duration in micro-degrees (exact decimal).
+    pub duration_micro_deg: i64,
+    /// The law, for a rise or fall.
+    pub law: Option<Law>,
+    /// The valve acceleration's control values in time order, for an acceleration law.
+    pub acceleration: Option<Vec<f64>>,
+    /// Its interior knots.
+    pub knots: Option<Vec<f64>>,
+    /// Its end condition.
+    pub end_jerk: Option<&'static str>,
+}
+
+impl PasteSegment {
+    fn flank(kind: &'static str, law: &Law, micro: i64, fall: bool) -> PasteSegment {
+        let (acceleration, knots, end_jerk) = match law.as_acceleration() {
+            Some(a) => {
+                // A fall's law is s″ = −(valve shape): the spec writes the valve's.
+                let shape: Vec<f64> = a
+                    .controls()
+                    .iter()
+                    .map(|&c| if fall { -c } else { c })
+                    .collect();
+                let ends = match a.ends() {
+                    EndJerk::Zero => "zero",
+                    EndJerk::Free => "free",
+                };
+                (Some(shape), Some(a.knots().to_vec()), Some(ends))
+            }
+            None => (None, None, None),
+        };
+        PasteSegment {
+            kind,
+            duration_micro_deg: micro,
+            law: Some(law.clone()),
+            acceleration,
+            knots,
+            end_jerk,
+        }
+    }
+
+    fn plain(kind: &'static str, micro: i64) -> PasteSegment {
+        PasteSegment {
+            kind,
+            duration_micro_deg: micro,
+            law: None,
+            acceleration: None,
+            knots: None,
+            end_jerk: None,
+        }
+    }
+
+    /// The duration, degrees.
+    pub fn duration_deg(&self) -> f64 {
+        self.duration_micro_deg as f64 / MICRO
+    }
+
+    /// The segment as one TOML inline table.
+    pub fn toml(&self) -> String {
+        let mut s = format!("{{ kind = \"{}\"", self.kind);
+        if let Some(l) = &self.law {
+            s += &format!(", law = \"{}\"", l.name());
+        }
+        s += &format!(", duration = {}", micro_deg(self.duration_micro_deg));
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| toml_f64(*x))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        if let Some(a) = &self.acceleration {
+            s += &format!(", acceleration = [{}]", list(a));
+        }
+        if let Some(k) = &self.knots {
+            s += &format!(", knots = [{}]", list(k));
+        }
+        if let Some(e) = self.end_jerk {
+            s += &format!(", end_jerk = \"{e}\"");
+        }
+        s + " }"
+    }
+
+    fn json(&self) -> serde_json::Value {
+        json!({
+            "kind": self.kind,
+            "law": self.law.as_ref().map(|l| l.name()),
+            "duration_deg": self.duration_deg(),
+            "acceleration": self.acceleration,
+            "knots": self.knots,
+            "end_jerk": self.end_jerk,
+        })
+    }
+}
+
+/// The whole curve to paste: the base dwell before the rise (if any), rise, plateau, fall
+/// (the mirrored rise), the base dwell after. Flanks are rounded *up* to 1e-6° (so every limit
+/// still holds), the plateau takes the rest of the event, the durations add to exactly 360°.
+///
+/// # Errors
+///
+/// When the rounded flanks leave no plateau (a budget within 1e-6° of infeasible).
+pub fn paste_segments(o: &Optimum, s: &Settings) -> Result<Vec<PasteSegment>, String> {
+    let flank = (o.rise_deg * MICRO).ceil() as i64;
+    let event = (s.budget.event_deg * MICRO).round() as i64;
+    let lead = (s.lead_deg * MICRO).round() as i64;
+    let plateau = event - 2 * flank;
+    let dwell = 360_000_000 - lead - event;
+    if plateau < 0 || dwell < 0 {
+        return Err(format!(
+            "the flanks rounded up to 1e-6° ({}°) leave no plateau in {}°",
+            micro_deg(flank),
+            micro_deg(event)
+        ));
+    }
+    let mut out = Vec::with_capacity(5);
+    if lead > 0 {
+        out.push(PasteSegment::plain("dwell", lead));
+    }
+    out.push(PasteSegment::flank("rise", &o.rise_law, flank, false));
+    if plateau > 0 {
+        out.push(PasteSegment::plain("plateau", plateau));
+    }
+    out.push(PasteSegment::flank("fall", &o.fall_law, flank, true));
+    if dwell > 0 {
+        out.push(PasteSegment::plain("dwell", dwell));
+    }
+    Ok(out)
+}
+
+/// `segments = [ ... ]` as it goes into `[cam.lift]`.
+pub fn segments_toml(segs: &[PasteSegment]) -> String {
+    let mut s = "segments = [\n".to_string();
+    for g in segs {
+        s += &format!("  {},\n", g.toml());
+    }
+    s + "]\n"
+}
+
+/// `hvvt optimise`.
+///
+/// # Errors
+///
+/// Bad settings (naming the flag or field), an infeasible budget, a solver that did not
+/// converge.
+pub fn run(loaded: &Loaded, flags: &Flags) -> Result<ExitCode, AppError> {
+    let s = Settings::resolve(loaded, flags)?;
+    let (o, elapsed) = optimise(loaded, &s)?;
+    let segs = paste_segments(&o, &s).map_err(|e| s.event.error(loaded, e))?;
+    let toml = segments_toml(&segs);
+    let curve = s.curve.name();
+    if flags.json {
+        let bounds: Vec<_> = o
+            .bounds
+            .iter()
+            .map(|b| {
+                json!({
+                    "name": b.bound.name(),
+                    "value": b.value,
+                    "limit": b.limit,
+                    "unit": b.bound.unit(),
+                    "margin": b.margin,
+                    "relative_margin": b.relative_margin,
+                    "required_flank_deg": b.required_deg,
+                    "active": b.bound == o.active.bound,
+                })
+            })
+            .collect();
+        let v = json!({
+            "curve": curve,
+            "law": o.rise_law.name(),
+            "law_description": s.law_description(),
+            "continuity": match s.limits.continuity {
+                Continuity::Acceleration => "acceleration",
+                Continuity::Jerk => "jerk",
+            },
+            "lift_mm": o.lift_mm,
+            "event_deg": s.budget.event_deg,
+            "lead_deg": s.lead_deg,
+            "rise_deg": o.rise_deg,
+            "plateau_deg": o.plateau_deg,
+            "fall_deg": o.fall_deg,
+            "active": o.active.bound.name(),
+            "bounds": bounds,
+            "iterations": o.iterations,
+            "evaluations": o.evaluations,
+            "elapsed_s": elapsed.as_secs_f64(),
+            "segments": segs.iter().map(PasteSegment::json).collect::<Vec<_>>(),
+            "segments_toml": toml,
+        });
+        println!(
+            "{}",
+            to_json(&v).map_err(|e| AppError(format!("optimise JSON: {e}")))?
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let mut out = format!(
+        "{curve} input curve: {} over a {}° event (rise + plateau + fall), lift {} mm\n",
+        s.law_description(),
+        s.budget.event_deg,
+        o.lift_mm
+    );
+    out += &format!("  law      {}\n", o.rise_law.name());
+    out += &format!("  rise     {:>12.6}°\n", o.rise_deg);
+    out += &format!("  plateau  {:>12.6}°\n", o.plateau_deg);
+    out += &format!("  fall     {:>12.6}°  (the mirrored rise)\n\n", o.fall_deg);
+    out += &format!(
+        "  {:<14} {:>14} {:>12} {:>14} {:>11}  unit\n",
+        "bound", "value", "limit", "margin", "flank°"
+    );
+    for b in &o.bounds {
+        let active = b.bound == o.active.bound;
+        // A margin that rounds to zero at six decimals prints as 0, not −0.
+        let margin = if b.margin.abs() < 5e-7 { 0.0 } else { b.margin };
+        let row = format!(
+            "{} {:<14} {:>14.6} {:>12.4} {:>14.6} {:>11.6}  {:<8}{}",
+            if active { "*" } else { " " },
+            b.bound.name(),
+            b.value,
+            b.limit,
+            margin,
+            b.required_deg,
+            b.bound.unit(),
+            if active { " active" } else { "" }
+        );
+        out += row.trim_end();
+        out.push('\n');
+    }
+    out += &format!(
+        "  (flank°: the shortest flank that bound alone allows; * the active bound)\n  solver: \
+         {} iterations, {} evaluations, {:.0} ms\n\n",
+        o.iterations,
+        o.evaluations,
+        elapsed.as_secs_f64() * 1e3
+    );
+    out += &format!(
+        "# paste into [{curve}.lift] (flanks rounded up to 1e-6°, durations add to 360°):\n{toml}"
+    );
+    print!("{out}");
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floats_and_micro_degrees_print_as_toml() {
+        assert_eq!(toml_f64(1.0), "1.0");
+        assert_eq!(toml_f64(-0.0), "0.0");
+        assert_eq!(toml_f64(0.1), "0.1");
+        assert_eq!(toml_f64(-2.5), "-2.5");
+        assert_eq!(micro_deg(92_399_401), "92.399401");
+        assert_eq!(micro_deg(54_000_000), "54.000000");
+        assert_eq!(micro_deg(5), "0.000005");
+    }
+}
