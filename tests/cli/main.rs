@@ -6,9 +6,11 @@
 mod check;
 mod compare;
 mod errors;
+mod optimise;
 mod pipeline;
 mod regression;
 mod report;
+mod reread;
 mod strategies;
 mod univalve;
 
