@@ -716,8 +716,9 @@ pub fn run(loaded: &Loaded, flags: &Flags) -> Result<ExitCode, AppError> {
     let mut out = format!(
         "{curve} input curve: {} over a {}° event (rise + plateau + fall), lift {} mm\n",
         s.law_description(),
-        s.budget.event_deg,
-        o.lift_mm
+        // Shortest decimal that round-trips at 1e-6°: 274.068026, not 274.06802600000003.
+        (s.budget.event_deg * 1e6).round() / 1e6,
+        (o.lift_mm * 1e6).round() / 1e6
     );
     out += &format!("  law      {}\n", o.rise_law.name());
     out += &format!("  rise     {:>12.6}°\n", o.rise_deg);

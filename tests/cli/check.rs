@@ -34,10 +34,8 @@ fn reference_profile_passes_every_limit() {
     assert_eq!(json.status.code(), Some(0));
     assert!(failing(&json).is_empty());
     let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
-    assert_eq!(v["phases_deg"].as_array().unwrap().len(), 8);
-    // The binding limit of the reference is acc_min: 93° 4-5-6-7 flanks, 9 mm · 7.5132 / β².
-    let beta = 93f64.to_radians();
-    let want = -9.0 * 84.0 * 5f64.sqrt() / 25.0 / (beta * beta);
+    assert_eq!(v["phases_deg"].as_array().unwrap().len(), 16);
+    // The binding limit of the reference is acc_min: its flanks were optimised for -25.9.
     let acc_min = v["limits"]
         .as_array()
         .unwrap()
@@ -45,7 +43,7 @@ fn reference_profile_passes_every_limit() {
         .find(|l| l["name"] == "acc_min")
         .unwrap();
     assert!(
-        (acc_min["value"].as_f64().unwrap() - want).abs() < 0.01 * want.abs(),
+        (acc_min["value"].as_f64().unwrap() + 25.9).abs() < 1e-3,
         "{acc_min}"
     );
     assert!(acc_min["where"].as_str().unwrap().contains("phase"));
@@ -103,10 +101,13 @@ fn clearance_matches_a_brute_force_polygon_distance() {
         .unwrap()
         .clone();
     let reported = row["value"].as_f64().unwrap();
-    assert!(
-        row["where"].as_str().unwrap().contains("phase 85.0°"),
-        "{row}"
-    );
+    // "cam angle 26.1°, phase 75.0°": the phase the check names.
+    let at = row["where"].as_str().unwrap();
+    let phase: f64 = at
+        .split("phase ")
+        .nth(1)
+        .and_then(|p| p.trim_end_matches('°').parse().ok())
+        .unwrap_or_else(|| panic!("no phase in {at}"));
     let (design, mech) = crate::reference();
     let loaded = hvvt::spec::Loaded::read(&profile("opening-duration.toml")).unwrap();
     let body = loaded.outlines().0.unwrap();
@@ -118,7 +119,7 @@ fn clearance_matches_a_brute_force_polygon_distance() {
         .map(|s| design.cam.contour_point(s.psi))
         .collect();
     let sweep =
-        hvvt_kinematics::analysis::sweep(mech, 85f64.to_radians(), 0.1f64.to_radians()).unwrap();
+        hvvt_kinematics::analysis::sweep(mech, phase.to_radians(), 0.1f64.to_radians()).unwrap();
     let l = &mech.layout;
     let mut brute = f64::INFINITY;
     for (&theta, state) in sweep.cam_angle.iter().zip(&sweep.states) {

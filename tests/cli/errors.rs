@@ -107,7 +107,7 @@ fn segment_errors_name_the_segment() {
     let out = d.path().join("out");
     let spec = variant(
         d.path(),
-        "{ kind = \"plateau\", duration = 120.0 }",
+        "{ kind = \"plateau\", duration = 140.0 }",
         "{ kind = \"plateau\", duration = 130.0 }",
     );
     fails_cleanly(
@@ -115,11 +115,15 @@ fn segment_errors_name_the_segment() {
         &out,
         &["cam", "360"],
     );
-    let spec = variant(d.path(), "law = \"4-5-6-7\"", "law = \"4-5-6\"");
+    let spec = variant(
+        d.path(),
+        "{ kind = \"plateau\", duration = 140.0 }",
+        "{ kind = \"rise\", law = \"4-5-6\", duration = 140.0 }",
+    );
     fails_cleanly(
         &["synth", spec.to_str().unwrap(), "-o", out.to_str().unwrap()],
         &out,
-        &["variant.toml:", "segment 1", "4-5-6-7"],
+        &["variant.toml:", "segment 2", "4-5-6-7"],
     );
 }
 

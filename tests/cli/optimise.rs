@@ -2,15 +2,21 @@
 //! `end_jerk`) and `hvvt optimise`: the round trip of an acceleration-law cam, the closed form
 //! of a 4-5-6-7 optimum, the pasted segments of an optimised acceleration law, bad input.
 
-use crate::{hvvt, profile};
+use crate::{hvvt, profile, root};
 use hvvt::spec::Loaded;
 use hvvt_kinematics::Mechanism;
 use hvvt_synthesis::law::{AccelerationLaw, EndJerk};
 use std::path::{Path, PathBuf};
 
-/// The reference spec text.
+/// The reference as it was with 93° 4-5-6-7 flanks (tests/fixtures/od-4567.toml): these tests
+/// edit its segments, so they do not follow the current reference.
+fn od4567() -> PathBuf {
+    root().join("tests/fixtures/od-4567.toml")
+}
+
+/// The fixture's text.
 fn reference_text() -> String {
-    std::fs::read_to_string(profile("opening-duration.toml")).unwrap()
+    std::fs::read_to_string(od4567()).unwrap()
 }
 
 /// `src` with the `segments = [...]` block of `[table]` replaced by `block`.
@@ -134,7 +140,7 @@ fn optimise_json(args: &[&str]) -> serde_json::Value {
 
 #[test]
 fn a_4567_optimum_is_the_closed_form_flank_with_acc_min_active() {
-    let spec = profile("opening-duration.toml");
+    let spec = od4567();
     let v = optimise_json(&[spec.to_str().unwrap(), "--law", "4-5-6-7"]);
     let truth = (9.0 * 7.5132f64 / 26.0).sqrt().to_degrees();
     let exact = (9.0 * 84.0 * 5f64.sqrt() / 25.0 / 26.0).sqrt().to_degrees();
@@ -192,7 +198,7 @@ fn a_4567_optimum_is_the_closed_form_flank_with_acc_min_active() {
 
 #[test]
 fn the_best_closed_form_law_is_the_modified_trapezoid() {
-    let spec = profile("opening-duration.toml");
+    let spec = od4567();
     let v = optimise_json(&[spec.to_str().unwrap(), "--law", "best"]);
     assert_eq!(v["law"], "modified-trapezoid");
     let ca = 8.0 * std::f64::consts::PI / (std::f64::consts::PI + 2.0);
@@ -202,7 +208,7 @@ fn the_best_closed_form_law_is_the_modified_trapezoid() {
 
 #[test]
 fn pasted_acceleration_segments_give_a_design_within_the_acceleration_limits() {
-    let spec = profile("opening-duration.toml");
+    let spec = od4567();
     let v = optimise_json(&[spec.to_str().unwrap(), "--law", "acceleration"]);
     let rise = v["rise_deg"].as_f64().unwrap();
     let poly = (9.0 * 84.0 * 5f64.sqrt() / 25.0 / 26.0).sqrt().to_degrees();
@@ -328,7 +334,7 @@ fn bad_acceleration_segments_name_the_field() {
         // The line and column of the field (or of its segment when the field is missing).
         fails_naming(
             &["synth", p.to_str().unwrap(), "-o", out.to_str().unwrap()],
-            &["bad.toml:45:", field, why],
+            &["bad.toml:49:", field, why],
         );
         assert!(!out.exists(), "nothing written for {seg}");
     }
@@ -336,7 +342,7 @@ fn bad_acceleration_segments_name_the_field() {
 
 #[test]
 fn bad_optimise_input_names_the_flag_or_field() {
-    let spec = profile("opening-duration.toml");
+    let spec = od4567();
     let s = spec.to_str().unwrap();
     // An event no flank fits: the optimiser's reason, needed against budget degrees.
     for law in ["4-5-6-7", "acceleration", "best"] {

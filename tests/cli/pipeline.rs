@@ -14,12 +14,12 @@ fn off_grid(from_deg: f64, to_deg: f64) -> impl Iterator<Item = f64> {
 #[test]
 fn round_trip_reproduces_the_cam_flank_with_the_eccentric_at_maximum() {
     let (design, mech) = reference();
-    // At phase 100° the eccentric holds its plateau (h2 = H2, eccentric angles 93°..213°, cam
-    // angles −7°..113°) over the whole cam rise 0°..93°.
+    // At phase 100° the eccentric holds its plateau (h2 = H2, eccentric angles 67°..207°, cam
+    // angles −33°..107°) over the whole cam rise 0°..67°.
     let phase = 100f64.to_radians();
     let mut hint = mech.reference_hint();
     let mut worst = 0.0f64;
-    for theta in off_grid(0.0, 93.0) {
+    for theta in off_grid(0.0, 67.0) {
         let s = mech.solve(theta, phase, &mut hint).unwrap();
         let want = design.cam_lift.eval(theta).v;
         worst = worst.max((s.contact.lift - want).abs());
@@ -31,12 +31,12 @@ fn round_trip_reproduces_the_cam_flank_with_the_eccentric_at_maximum() {
 #[test]
 fn round_trip_reproduces_the_eccentric_flank_with_the_cam_at_maximum() {
     let (design, mech) = reference();
-    // At phase 100° the eccentric's fall (eccentric angle 213°..306°) happens at cam angles
-    // 113°..206°, inside the cam's plateau (93°..213°).
+    // At phase 100° the eccentric's fall (eccentric angle 207°..274°) happens at cam angles
+    // 107°..174°, inside the cam's plateau (67°..207°).
     let phase = 100f64.to_radians();
     let mut hint = mech.reference_hint();
     let mut worst = 0.0f64;
-    for theta in off_grid(95.0, 211.0) {
+    for theta in off_grid(70.0, 205.0) {
         let s = mech.solve(theta, phase, &mut hint).unwrap();
         let want = design.eccentric_lift.eval(theta + phase).v;
         worst = worst.max((s.contact.lift - want).abs());
@@ -49,7 +49,7 @@ fn round_trip_reproduces_the_eccentric_flank_with_the_cam_at_maximum() {
 fn zero_lift_arc_gives_exactly_zero_lift_wherever_it_is_in_contact() {
     let (_, mech) = reference();
     let mut on_arc = 0;
-    for phase_deg in [85.0, 100.0, 120.0, 150.0] {
+    for phase_deg in [65.0, 100.0, 140.0, 160.0] {
         let phase = f64::to_radians(phase_deg);
         let mut hint = mech.reference_hint();
         for k in 0..3600 {
@@ -103,7 +103,7 @@ fn usable_runs() -> Vec<Run> {
         event: design.event_window(),
         ..RunOptions::default()
     };
-    (85..=120)
+    (65..=140)
         .step_by(5)
         .map(|p| Run::simulate(mech, f64::from(p).to_radians(), &opts).unwrap())
         .collect()
@@ -171,28 +171,28 @@ fn a_phase_with_overlapping_flanks_reports_unwanted_lift() {
         event: design.event_window(),
         ..RunOptions::default()
     };
-    // At 150° the eccentric rises (cam angles 210°..303°) while the cam falls (213°..306°).
-    let r = Run::simulate(mech, 150f64.to_radians(), &opts).unwrap();
+    // At 160° the eccentric rises (cam angles 200°..267°) while the cam falls (207°..274°).
+    let r = Run::simulate(mech, 160f64.to_radians(), &opts).unwrap();
     let u = r.summary.unwanted_lift.unwrap();
     eprintln!(
-        "phase 150°: unwanted lift {u:.3} mm at cam {:?}°",
+        "phase 160°: unwanted lift {u:.3} mm at cam {:?}°",
         r.summary.unwanted_at_deg
     );
     assert!(u > 0.1, "unwanted lift {u}");
     let at = r.summary.unwanted_at_deg.unwrap();
     assert!(
-        (213.0..306.0).contains(&at),
+        (200.0..274.0).contains(&at),
         "unwanted lift at {at}°, not in the overlap"
     );
 }
 
 #[test]
 fn derivatives_match_the_input_law_on_the_cam_flank() {
-    // Velocity and acceleration by the run's stencils against the analytic law (4-5-6-7),
-    // over the cam rise 1°..92°.
+    // Velocity and acceleration by the run's stencils against the analytic law (the
+    // acceleration spline), over the cam rise 1°..66°.
     let (design, mech) = reference();
     let r = Run::simulate(mech, 100f64.to_radians(), &RunOptions::default()).unwrap();
-    for i in 10..920 {
+    for i in 10..660 {
         let j = design.cam_lift.eval(r.cam_angle[i]);
         assert!(
             (r.velocity[i] - j.d1).abs() < 1e-4,

@@ -9,7 +9,7 @@ fn simulate_json_has_the_documented_shape_and_figures() {
         "simulate",
         profile("opening-duration.toml").to_str().unwrap(),
         "--phase",
-        "90:120:15",
+        "80:140:30",
         "-o",
         d.path().to_str().unwrap(),
         "--json",
@@ -19,7 +19,7 @@ fn simulate_json_has_the_documented_shape_and_figures() {
     let phases = v["phases"].as_array().unwrap();
     assert_eq!(phases.len(), 3);
     for (p, want_phase, want_duration) in
-        [(0, 90.0, 357.607), (1, 105.0, 327.607), (2, 120.0, 297.607)]
+        [(0, 80.0, 348.178), (1, 110.0, 288.178), (2, 140.0, 228.178)]
     {
         let x = &phases[p];
         assert_eq!(x["phase_deg"].as_f64().unwrap(), want_phase);
@@ -37,7 +37,7 @@ fn simulate_json_has_the_documented_shape_and_figures() {
         }
     }
     // One CSV per phase with the documented columns.
-    let csv = std::fs::read_to_string(d.path().join("lift_phase_105.0.csv")).unwrap();
+    let csv = std::fs::read_to_string(d.path().join("lift_phase_110.0.csv")).unwrap();
     assert!(csv.starts_with("cam_angle_deg,crank_angle_deg,lift_mm,velocity_mm_per_rad,acceleration_mm_per_rad2,jerk_mm_per_rad3\n"));
     assert_eq!(csv.lines().count(), 3601);
 }
@@ -56,8 +56,8 @@ fn demo_writes_every_output() {
         "eccentric_input.csv",
         "layout.json",
         "summary.json",
-        "lift_phase_85.0.csv",
-        "lift_phase_120.0.csv",
+        "lift_phase_65.0.csv",
+        "lift_phase_140.0.csv",
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }

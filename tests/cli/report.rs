@@ -12,7 +12,7 @@ fn report_is_written_and_renders() {
         "report",
         profile("opening-duration.toml").to_str().unwrap(),
         "--phase",
-        "85:120:35",
+        "65:140:75",
         "-o",
         html.to_str().unwrap(),
     ]);
@@ -27,8 +27,8 @@ fn report_is_written_and_renders() {
     for needle in [
         "class=\"hvvt-layout\"",
         "class=\"hvvt-comb\"",
-        "data-name=\"φ = 85°\"",
-        "data-name=\"φ = 120°\"",
+        "data-name=\"φ = 65°\"",
+        "data-name=\"φ = 140°\"",
         "Figure 13",
         "pressure_angle.rocker",
         "Zero-lift integrity",
@@ -52,9 +52,9 @@ fn report_is_written_and_renders() {
             "--min-plots",
             "10",
             "--series",
-            "φ = 85°",
+            "φ = 65°",
             "--series",
-            "φ = 120°",
+            "φ = 140°",
         ])
         .output()
         .expect("python3 runs");

@@ -10,10 +10,11 @@
 //! curve: measured, `g` is up to 1.42 for the cam (V_max/H1 = 9/8) and 2.40 for the eccentric
 //! (V_max/H2 = 9/4.59). The fitter leaves the base circles and plateaus as two arcs each, off
 //! the shaft centre by up to 5 µm, so one disk's plateau error adds to the other's flank error.
-//! At the reference's 0.5 µm tolerance the worst lift deviation is 1.51 µm (eccentric alone
+//! At the default 0.5 µm tolerance the worst lift deviation is 1.51 µm (eccentric alone
 //! 1.17 µm): the 1 µm does not hold there, and the first test asserts the deviation
-//! against that budget instead. The 1 µm bound is asserted at 0.2 µm, below the 0.26 µm the
-//! gains require (second test).
+//! against that budget instead. The reference therefore sets `export.tolerance = 0.0002`,
+//! below the 0.26 µm the gains require, and the second test asserts 1 µm on the discs exported
+//! as the spec says.
 //!
 //! Frame: `app::export_outputs` fits the contour in the disk frame itself (origin on the shaft
 //! axis, the synthesis frame's axes) and `part::cam_disc` writes it untouched (no rotation, no
@@ -562,18 +563,21 @@ const BUDGET_SLACK: f64 = 2.5e-6;
 /// Phases of the reference's usable range simulated, degrees.
 const PHASES: [f64; 3] = [85.0, 100.0, 120.0];
 
-/// At the reference's tolerance (0.5 µm) the re-read discs (R12 and R2000) rebuild the pitch
+/// At the default tolerance (0.5 µm) the re-read discs (R12 and R2000) rebuild the pitch
 /// curves within the tolerance, and the lift moves by no more than the fit error allows
 /// through the mechanism: at each cam angle, the sum over both disks of the lift change from
 /// moving that disk's pitch curve outward by the tolerance (the first-order worst case of a
 /// normal error bounded by the tolerance). The figure against 1 µm is printed.
 #[test]
-fn reread_discs_stay_within_the_fit_budget_at_the_reference_tolerance() {
+fn reread_discs_stay_within_the_fit_budget_at_the_default_tolerance() {
     let (design, mech) = reference();
     let tol = 0.0005;
     let dir = tempfile::tempdir().unwrap();
-    let (cam12, ecc12) = export(&dir.path().join("r12"), &[]);
-    let (cam20, ecc20) = export(&dir.path().join("r2000"), &["--format", "r2000"]);
+    let (cam12, ecc12) = export(&dir.path().join("r12"), &["--tolerance", "0.0005"]);
+    let (cam20, ecc20) = export(
+        &dir.path().join("r2000"),
+        &["--format", "r2000", "--tolerance", "0.0005"],
+    );
     assert!(cam12.contains("AC1009") && cam20.contains("AC1015"));
     let (cam, cam_chain) = reread("cam (R12)", &cam12, &design.cam, tol);
     let (ecc, ecc_chain) = reread("eccentric (R12)", &ecc12, &design.eccentric, tol);
@@ -635,8 +639,8 @@ fn reread_discs_stay_within_the_fit_budget_at_the_reference_tolerance() {
 fn reread_discs_give_the_same_lift_within_1_um() {
     let (design, mech) = reference();
     let dir = tempfile::tempdir().unwrap();
-    let arg = TIGHT.to_string();
-    let (cam_text, ecc_text) = export(dir.path(), &["--tolerance", &arg]);
+    // The reference's own export.tolerance is TIGHT: exported as the spec says.
+    let (cam_text, ecc_text) = export(dir.path(), &[]);
     let (cam, _) = reread("cam (tight)", &cam_text, &design.cam, TIGHT);
     let (ecc, _) = reread("eccentric (tight)", &ecc_text, &design.eccentric, TIGHT);
     let both = with(mech, Some(&cam), Some(&ecc));
