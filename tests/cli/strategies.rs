@@ -138,3 +138,36 @@ fn every_profile_synthesises_simulates_and_checks() {
         );
     }
 }
+
+#[test]
+fn at_equal_partial_lift_univalve_opens_longer_than_the_lift_reduction_design() {
+    // The paper's Figure 13 comparison at 2 mm partial lift: 104 degCA HVVT, 160 UniValve.
+    let o = hvvt(&[
+        "compare",
+        profile("lift-reduction.toml").to_str().unwrap(),
+        profile("univalve.toml").to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let at = &v["at_lift"];
+    assert_eq!(at["lift_mm"].as_f64(), Some(2.0));
+    let d: Vec<f64> = at["duration_degca"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let ratio = at["ratio_b_over_a"].as_f64().unwrap();
+    eprintln!(
+        "at 2 mm: HVVT lift reduction {:.1} degCA, UniValve {:.1} degCA, ratio {ratio:.3}",
+        d[0], d[1]
+    );
+    assert!(d[1] > d[0], "UniValve {} vs HVVT {}", d[1], d[0]);
+    assert!((ratio - d[1] / d[0]).abs() < 1e-12);
+    // Within 10 % of the paper's figures.
+    assert!(
+        (d[0] - 104.0).abs() < 10.4 && (d[1] - 160.0).abs() < 16.0,
+        "{d:?}"
+    );
+}
