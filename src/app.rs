@@ -8,7 +8,7 @@ use hvvt_export::part::{cam_disc, lever, Keyway, PartNotes, Rotation};
 use hvvt_export::svg::to_svg;
 use hvvt_export::table::{to_json, Outputs, Table};
 use hvvt_geometry::arcfit::{fit_arcs_with_breaks, fit_closed};
-use hvvt_geometry::{Offset, ParamCurve};
+use hvvt_geometry::{chord_points, GeometryError, Offset, ParamCurve};
 use hvvt_kinematics::{Mechanism, Run, RunOptions, Summary};
 use hvvt_synthesis::{Design, DiskProfile};
 use serde_json::json;
@@ -89,9 +89,16 @@ pub fn run() -> Result<ExitCode, AppError> {
             format,
             tolerance,
             polylines,
+            point_spacing,
         } => {
             let loaded = Loaded::read(&spec)?;
-            let opts = ExportSettings::resolve(&loaded, format.as_deref(), tolerance, polylines)?;
+            let opts = ExportSettings::resolve(
+                &loaded,
+                format.as_deref(),
+                tolerance,
+                polylines,
+                point_spacing,
+            )?;
             let design = synthesize(&loaded)?;
             let mut out = Outputs::new();
             let fits = export_outputs(&loaded, &design, &dxf, &opts, &mut out)?;
@@ -686,7 +693,7 @@ fn synth_outputs(
         );
     }
     out.add(f("layout.json"), layout_json(loaded, design)?);
-    let opts = ExportSettings::resolve(loaded, None, None, false)?;
+    let opts = ExportSettings::resolve(loaded, None, None, false, None)?;
     for line in export_outputs(loaded, design, dir, &opts, out)? {
         eprintln!("{line}");
     }
@@ -699,6 +706,8 @@ pub struct ExportSettings {
     pub dxf: DxfOptions,
     /// Arc-fit tolerance, mm.
     pub tolerance: f64,
+    /// Chord spacing of the contour point lists (`<part>_points.csv`), mm; `None`: none.
+    pub point_spacing: Option<f64>,
 }
 
 impl ExportSettings {
@@ -708,8 +717,16 @@ impl ExportSettings {
         format: Option<&str>,
         tolerance: Option<f64>,
         polylines: bool,
+        point_spacing: Option<f64>,
     ) -> Result<ExportSettings, AppError> {
         let spec = &loaded.spec.export;
+        if let Some(d) = point_spacing {
+            if !(d.is_finite() && d > 0.0) {
+                return Err(AppError(format!(
+                    "--point-spacing: {d} mm must be a positive length"
+                )));
+            }
+        }
         let tolerance = tolerance.unwrap_or(spec.tolerance);
         if !(tolerance.is_finite() && tolerance > 0.0) {
             return Err(AppError(format!(
@@ -731,6 +748,7 @@ impl ExportSettings {
         Ok(ExportSettings {
             dxf: DxfOptions { version, polylines },
             tolerance,
+            point_spacing,
         })
     }
 }
@@ -840,6 +858,15 @@ fn export_outputs(
             drawing.to_dxf_with(opts.dxf),
         );
         out.add(dir.join(format!("{name}_disc.svg")), to_svg(&drawing));
+        if let Some(d) = opts.point_spacing {
+            let contour = Offset {
+                curve: &p.pitch,
+                distance: p.roller_radius,
+            };
+            let csv = point_list(&contour, d, true)
+                .map_err(|e| AppError(format!("{name} contour points: {e}")))?;
+            out.add(dir.join(format!("{name}_points.csv")), csv);
+        }
     }
     let wc = &design.working;
     let span = wc
@@ -874,7 +901,40 @@ fn export_outputs(
     ));
     out.add(dir.join("lever.dxf"), drawing.to_dxf_with(opts.dxf));
     out.add(dir.join("lever.svg"), to_svg(&drawing));
+    if let Some(d) = opts.point_spacing {
+        let csv = point_list(&contour, d, false)
+            .map_err(|e| AppError(format!("working curve points: {e}")))?;
+        out.add(dir.join("working_curve_points.csv"), csv);
+    }
     Ok(lines)
+}
+
+/// The contour as points exactly on it at chord `spacing` (the last chord may be shorter):
+/// `x_mm, y_mm` in the part frame, the curve parameter (a disk: the pitch point's polar angle
+/// in degrees; the working curve: −1..0 on the zero-lift arc, 0..1 over the lift area) and the
+/// chord from the previous point. The points are evaluations of the exact contour; the chords
+/// hold the spacing to 1e-9 mm.
+fn point_list<C: ParamCurve>(
+    curve: &C,
+    spacing: f64,
+    param_in_degrees: bool,
+) -> Result<String, GeometryError> {
+    let pts = chord_points(curve, spacing, 1e-9)?;
+    let mut t = Table::new(&["x_mm", "y_mm", "param", "chord_mm"]);
+    for (k, q) in pts.iter().enumerate() {
+        let chord = if k == 0 {
+            0.0
+        } else {
+            q.point.distance(pts[k - 1].point)
+        };
+        let param = if param_in_degrees {
+            q.t.to_degrees()
+        } else {
+            q.t
+        };
+        t.push(vec![q.point.x, q.point.y, param, chord]);
+    }
+    Ok(t.to_csv())
 }
 
 /// A full circle as a closed path of two counter-clockwise half-circle arcs (exact, deviation 0).

@@ -65,6 +65,10 @@ pub enum Command {
         /// R2000 only: write each path as one LWPOLYLINE with bulges.
         #[arg(long)]
         polylines: bool,
+        /// Also write each contour as points exactly on it at this chord spacing, mm
+        /// (`cam_points.csv`, `eccentric_points.csv`, `working_curve_points.csv`).
+        #[arg(long)]
+        point_spacing: Option<f64>,
     },
     /// Check every limit of the spec (curvature, accelerations, pressure angles, unwanted lift,
     /// continuity) over the phase range; exit 0 when all hold, 1 otherwise.

@@ -96,3 +96,78 @@ fn cam_contour_is_the_pitch_curve_offset_by_the_roller_radius() {
     }
     assert!((min_r - 16.0).abs() < 1e-6, "base circle radius {min_r}");
 }
+
+#[test]
+fn export_writes_contour_points_at_the_chord_spacing_asked_for() {
+    let d = tempfile::tempdir().unwrap();
+    let spec = profile("opening-duration.toml");
+    let o = hvvt(&[
+        "synth",
+        spec.to_str().unwrap(),
+        "-o",
+        d.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let o = hvvt(&[
+        "export",
+        spec.to_str().unwrap(),
+        "--dxf",
+        d.path().join("dxf").to_str().unwrap(),
+        "--point-spacing",
+        "0.05",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let read = |p: std::path::PathBuf| -> Vec<(f64, f64)> {
+        let mut r = csv::Reader::from_path(p).unwrap();
+        r.records()
+            .map(|rec| {
+                let rec = rec.unwrap();
+                (rec[0].parse().unwrap(), rec[1].parse().unwrap())
+            })
+            .collect()
+    };
+    let points = read(d.path().join("dxf/cam_points.csv"));
+    // Independent truth: the contour CSV (synthesis samples every 0.1°, exact points on the
+    // contour); every listed point lies on the polyline through them within its chord sag.
+    let contour = read(d.path().join("cam_contour.csv"));
+    let near = |p: (f64, f64)| -> f64 {
+        (0..contour.len())
+            .map(|k| {
+                let (a, b) = (contour[k], contour[(k + 1) % contour.len()]);
+                let (abx, aby, apx, apy) = (b.0 - a.0, b.1 - a.1, p.0 - a.0, p.1 - a.1);
+                let t = ((apx * abx + apy * aby) / (abx * abx + aby * aby)).clamp(0.0, 1.0);
+                (apx - t * abx).hypot(apy - t * aby)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let worst = points.iter().map(|&p| near(p)).fold(0.0, f64::max);
+    let mut chords: Vec<f64> = points
+        .windows(2)
+        .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+        .collect();
+    let closing =
+        (points[0].0 - points.last().unwrap().0).hypot(points[0].1 - points.last().unwrap().1);
+    eprintln!(
+        "cam points: {} at 0.05 mm, off the contour polyline by {worst:.2e} mm, closing chord {closing:.4} mm",
+        points.len()
+    );
+    assert!(worst < 5e-5, "{worst}");
+    assert!(closing <= 0.05 + 1e-9);
+    chords.sort_by(f64::total_cmp);
+    assert!((chords[0] - 0.05).abs() < 1e-9 && (chords[chords.len() - 1] - 0.05).abs() < 1e-9);
+    for f in ["eccentric_points.csv", "working_curve_points.csv"] {
+        assert!(d.path().join("dxf").join(f).is_file(), "{f}");
+    }
+    // A bad spacing is refused, nothing written.
+    let bad = d.path().join("bad");
+    let o = hvvt(&[
+        "export",
+        spec.to_str().unwrap(),
+        "--dxf",
+        bad.to_str().unwrap(),
+        "--point-spacing=0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--point-spacing"));
+    assert!(!bad.exists());
+}

@@ -212,6 +212,102 @@ impl ParamCurve for SplineCurve {
     }
 }
 
+/// A point of [`chord_points`]: the parameter and the point on the curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChordPoint {
+    /// Curve parameter.
+    pub t: f64,
+    /// The point `c(t)`, exactly on the curve.
+    pub point: Point,
+}
+
+/// Points along `curve` from its start, each exactly on the curve and at chord distance
+/// `spacing` from the one before (the last stretch to the end may be shorter; a closed curve,
+/// whose end is its start, does not repeat the start). For CSV point lists at a fixed spacing,
+/// e.g. for a CMM or an EDM controller that takes points.
+///
+/// Each next point is the *first* crossing of the circle of radius `spacing` about the last
+/// one: the curve is marched in steps of a quarter of `spacing` (by its speed) until the chord
+/// exceeds `spacing`, then the crossing is solved in that step.
+///
+/// # Tolerance
+///
+/// Every chord but the last is `spacing` within `tolerance` mm. The points themselves carry no
+/// approximation: they are evaluations of the curve.
+///
+/// # Errors
+///
+/// [`GeometryError::InvalidArgument`] for a spacing or tolerance that is not finite and
+/// positive, or a curve that does not move; the root finder's error if a crossing does not
+/// converge.
+pub fn chord_points<C: ParamCurve + ?Sized>(
+    curve: &C,
+    spacing: f64,
+    tolerance: f64,
+) -> Result<Vec<ChordPoint>, GeometryError> {
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(GeometryError::InvalidArgument(
+            "spacing must be finite and positive",
+        ));
+    }
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(GeometryError::InvalidArgument(
+            "tolerance must be finite and positive",
+        ));
+    }
+    let (t0, t1) = curve.domain();
+    let start = curve.eval(t0);
+    let closed = start.distance(curve.eval(t1)) <= tolerance;
+    let mut out = vec![ChordPoint {
+        t: t0,
+        point: start,
+    }];
+    let (mut t, mut p) = (t0, start);
+    loop {
+        let chord = |s: f64| curve.eval(s).distance(p) - spacing;
+        // March to the first step whose chord exceeds the spacing.
+        let mut lo = t;
+        let mut hi = None;
+        while lo < t1 {
+            let speed = curve.deriv(lo).length();
+            if !(speed > 0.0) {
+                return Err(GeometryError::InvalidArgument("the curve does not move"));
+            }
+            let next = (lo + 0.25 * spacing / speed).min(t1);
+            if chord(next) >= 0.0 {
+                hi = Some(next);
+                break;
+            }
+            lo = next;
+        }
+        // No crossing before the end: on a closed curve the last chord, back to the start, is
+        // the short one.
+        let Some(hi) = hi else { break };
+        let root = crate::roots::bracketed(
+            |s| {
+                let d = curve.eval(s) - p;
+                let len = d.length();
+                (len - spacing, d.dot(curve.deriv(s)) / len)
+            },
+            lo,
+            hi,
+            1e-15 * (t1 - t0).abs().max(1.0),
+            tolerance,
+            200,
+        )?;
+        t = root.x;
+        p = curve.eval(t);
+        out.push(ChordPoint { t, point: p });
+    }
+    if !closed {
+        let end = curve.eval(t1);
+        if end.distance(p) > tolerance {
+            out.push(ChordPoint { t: t1, point: end });
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -272,5 +368,32 @@ mod tests {
             assert!((q.to_vec2().length() - 7.0).abs() < 1e-6);
             assert!((c.offset_curvature(t, 3.0) * 7.0 - 1.0).abs() < 1e-5);
         }
+    }
+
+    #[test]
+    fn chord_points_on_a_circle_have_the_closed_form_spacing() {
+        // Circle of radius 10 as a polar curve: chords of 0.5 mm subtend 2·asin(0.025).
+        let r = 10.0;
+        let n = 64;
+        let psi: Vec<f64> = (0..n)
+            .map(|k| k as f64 * std::f64::consts::TAU / n as f64)
+            .collect();
+        let c = PolarCurve::new(&psi, &vec![r; n]).unwrap();
+        let pts = chord_points(&c, 0.5, 1e-10).unwrap();
+        let step = 2.0 * (0.5f64 / (2.0 * r)).asin();
+        let want = (std::f64::consts::TAU / step).ceil() as usize;
+        assert_eq!(pts.len(), want);
+        for w in pts.windows(2) {
+            assert!((w[0].point.distance(w[1].point) - 0.5).abs() < 1e-10);
+            assert!((w[1].t - w[0].t - step).abs() < 1e-9);
+        }
+        // The closing chord back to the start is no longer than the spacing.
+        let last = pts.last().unwrap().point;
+        assert!(last.distance(pts[0].point) <= 0.5 + 1e-10);
+        for q in &pts {
+            assert!((q.point.to_vec2().length() - r).abs() < 1e-9);
+        }
+        assert!(chord_points(&c, 0.0, 1e-9).is_err());
+        assert!(chord_points(&c, 0.5, f64::NAN).is_err());
     }
 }

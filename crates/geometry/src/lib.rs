@@ -13,7 +13,9 @@ pub mod roots;
 mod spline;
 
 pub use circle::{Circle, CircleMeet};
-pub use curve::{curvature_polar, Offset, ParamCurve, PolarCurve, SplineCurve};
+pub use curve::{
+    chord_points, curvature_polar, ChordPoint, Offset, ParamCurve, PolarCurve, SplineCurve,
+};
 pub use error::GeometryError;
 pub use point::{wrap_angle, Point, Rigid, Rot, Vec2};
 pub use roots::Root;
