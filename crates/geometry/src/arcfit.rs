@@ -35,7 +35,7 @@
 //! common knot. Lines are used only where an arc would turn less than [`LINE_SWEEP`] rad, so
 //! the kink that replacing a very flat arc by its chord introduces is below that angle.
 
-use crate::roots::bracketed;
+use crate::roots::{bracketed, golden_max};
 use crate::{GeometryError, ParamCurve, Point, Vec2};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -494,39 +494,10 @@ fn piece_deviation<C: ParamCurve + ?Sized>(curve: &C, p: &Piece, ta: f64, tb: f6
         if g[i] >= left && g[i] >= right && g[i] > 0.0 {
             let lo = ta + h * (i.max(1) - 1) as f64;
             let hi = (ta + h * (i + 1).min(n) as f64).min(tb);
-            best = best.max(golden_max(&dist, lo, hi));
+            best = best.max(golden_max(dist, lo, hi, 1e-15 * (1.0 + lo.abs()), 48).value);
         }
     }
     Some(best)
-}
-
-/// Golden-section maximisation of `f` on `[a, b]`; returns the best value seen.
-fn golden_max<F: Fn(f64) -> f64>(f: &F, mut a: f64, mut b: f64) -> f64 {
-    const R: f64 = 0.618_033_988_749_894_8;
-    let mut x1 = b - R * (b - a);
-    let mut x2 = a + R * (b - a);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    let mut best = f1.max(f2);
-    for _ in 0..48 {
-        if f1 < f2 {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + R * (b - a);
-            f2 = f(x2);
-        } else {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - R * (b - a);
-            f1 = f(x1);
-        }
-        best = best.max(f1).max(f2);
-        if b - a <= 1e-15 * (1.0 + a.abs()) {
-            break;
-        }
-    }
-    best
 }
 
 /// The curve's knot data: point and unit tangent.

@@ -1,5 +1,6 @@
 //! One-dimensional root finders that start from a hint, stop at a stated tolerance and report
-//! why they failed instead of returning a best guess.
+//! why they failed instead of returning a best guess; and the golden-section search for the
+//! maximum of a unimodal function that refines sampled maxima (fit deviations, curvature peaks).
 
 use crate::GeometryError;
 
@@ -156,6 +157,71 @@ where
     })
 }
 
+/// The largest value found by [`golden_max`] and where.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extremum {
+    /// Where the largest value was seen.
+    pub x: f64,
+    /// The largest value seen.
+    pub value: f64,
+}
+
+/// Golden-section search for the maximum of `f` on `[lo, hi]`, where `f` is unimodal (as about
+/// a sampled local maximum). Returns the best point of every evaluation, the ends of the final
+/// bracket included.
+///
+/// # Tolerance
+///
+/// Stops when the bracket is at most `x_tol` wide (units of `x`) or after `max_iter`
+/// reductions by the golden ratio, whichever comes first; for a unimodal `f` the maximiser
+/// then lies within the final bracket.
+pub fn golden_max<F: Fn(f64) -> f64>(
+    f: F,
+    mut lo: f64,
+    mut hi: f64,
+    x_tol: f64,
+    max_iter: usize,
+) -> Extremum {
+    const R: f64 = 0.618_033_988_749_894_8;
+    let mut x1 = hi - R * (hi - lo);
+    let mut x2 = lo + R * (hi - lo);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    let mut best = Extremum {
+        x: f64::NAN,
+        value: f64::NEG_INFINITY,
+    };
+    let mut see = |x: f64, v: f64| {
+        if v > best.value {
+            best = Extremum { x, value: v };
+        }
+    };
+    see(x1, f1);
+    see(x2, f2);
+    for _ in 0..max_iter {
+        if hi - lo <= x_tol {
+            break;
+        }
+        if f1 < f2 {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + R * (hi - lo);
+            f2 = f(x2);
+            see(x2, f2);
+        } else {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - R * (hi - lo);
+            f1 = f(x1);
+            see(x1, f1);
+        }
+    }
+    see(lo, f(lo));
+    see(hi, f(hi));
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -193,5 +259,20 @@ mod tests {
         assert!(r.x.abs() < 1e-15, "{r:?}");
         let e = bracketed(|x| (x * x + 1.0, 2.0 * x), -1.0, 1.0, 1e-12, 1e-12, 50).unwrap_err();
         assert!(matches!(e, GeometryError::NotBracketed { .. }));
+    }
+
+    #[test]
+    fn golden_max_finds_the_closed_form_maximum() {
+        // sin on [0, π]: maximum 1 at π/2; x − x² on [0, 1]: 1/4 at 1/2.
+        let m = golden_max(f64::sin, 0.0, std::f64::consts::PI, 1e-12, 200);
+        assert!((m.x - std::f64::consts::FRAC_PI_2).abs() < 1e-6 && (m.value - 1.0).abs() < 1e-15);
+        let m = golden_max(|x| x - x * x, 0.0, 1.0, 1e-12, 200);
+        assert!((m.x - 0.5).abs() < 1e-6 && (m.value - 0.25).abs() < 1e-15);
+        // A maximum on the end of the interval is found there.
+        let m = golden_max(|x| x, 0.0, 1.0, 1e-12, 200);
+        assert_eq!(m.x, 1.0);
+        // The iteration cap bounds the work: 10 reductions leave a bracket of 0.618^10.
+        let m = golden_max(|x| -(x - 0.3).powi(2), 0.0, 1.0, 0.0, 10);
+        assert!((m.x - 0.3).abs() < 0.618f64.powi(10));
     }
 }

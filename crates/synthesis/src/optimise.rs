@@ -79,6 +79,7 @@ use crate::accel::{AccelerationLaw, EndJerk};
 use crate::law::Law;
 use crate::lift::Segment;
 use crate::SynthesisError;
+use hvvt_geometry::roots::golden_max;
 use hvvt_geometry::Jet;
 use std::cell::Cell;
 use std::fmt;
@@ -596,7 +597,14 @@ impl<'a> Curvature<'a> {
             }
             let lo = self.samples[i.saturating_sub(1)].0;
             let hi = self.samples[(i + 1).min(n - 1)].0;
-            let (u, v) = golden_max(|u| self.kappa(&self.law.eval(u), beta), lo, hi);
+            let m = golden_max(
+                |u| self.kappa(&self.law.eval(u), beta),
+                lo,
+                hi,
+                CURVATURE_U_TOL,
+                200,
+            );
+            let (u, v) = (m.x, m.value);
             let (u, v) = if k[i] > v {
                 (self.samples[i].0, k[i])
             } else {
@@ -609,34 +617,6 @@ impl<'a> Curvature<'a> {
         }
         (best, at)
     }
-}
-
-/// Maximum of a unimodal `f` on `[lo, hi]` by golden section, to `CURVATURE_U_TOL`.
-fn golden_max(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> (f64, f64) {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = hi - g * (hi - lo);
-    let mut x2 = lo + g * (hi - lo);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    while hi - lo > CURVATURE_U_TOL {
-        if f1 < f2 {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + g * (hi - lo);
-            f2 = f(x2);
-        } else {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - g * (hi - lo);
-            f1 = f(x1);
-        }
-    }
-    let ends = [(lo, f(lo)), (hi, f(hi)), (x1, f1), (x2, f2)];
-    ends.into_iter().fold(
-        (lo, f64::NEG_INFINITY),
-        |a, b| if b.1 > a.1 { b } else { a },
-    )
 }
 
 /// The shortest flank duration (rad) of `law` for each bound, in the order of [`Bound`];
