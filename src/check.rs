@@ -189,16 +189,14 @@ pub fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluation, AppE
         analysis::disk_curvature(&design.eccentric),
         wc,
     ];
-    let mut rows = limit_rows(&loaded.spec.limits, &runs, &sweeps, &curvature);
-    rows.extend(clearance_rows(loaded, &design, &mech, &sweeps));
-    if design.layout.static_eccentric.is_some() {
-        // A static eccentric is swept over its control angle, not a phase.
-        for r in &mut rows {
-            r.at =
-                r.at.replace(", phase ", ", control angle ")
-                    .replace("(phase ", "(control angle ");
-        }
-    }
+    // A static eccentric is swept over its control angle, not a phase.
+    let swept = if design.layout.static_eccentric.is_some() {
+        "control angle"
+    } else {
+        "phase"
+    };
+    let mut rows = limit_rows(&loaded.spec.limits, &runs, &sweeps, &curvature, swept);
+    rows.extend(clearance_rows(loaded, &design, &mech, &sweeps, swept));
     Ok(Evaluation {
         design,
         mech,
@@ -212,6 +210,11 @@ pub fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluation, AppE
 
 fn deg(x: f64) -> String {
     format!("{:.1}°", x)
+}
+
+/// "cam angle 41.5°, phase 130.0°" (or "control angle" for `swept`), from degrees.
+fn position(theta_deg: f64, swept: &str, phase_deg: f64) -> String {
+    format!("cam angle {}, {swept} {}", deg(theta_deg), deg(phase_deg))
 }
 
 /// Where along a contour a station lies.
@@ -239,6 +242,7 @@ fn station(c: &ContourCurvature, i: usize) -> String {
 /// The worst of `f` over every (phase, sample), with "cam angle, phase" as where.
 fn worst_over<T>(
     items: &[T],
+    swept: &str,
     phase_of: impl Fn(&T) -> f64,
     values: impl Fn(&T) -> Vec<(f64, f64)>,
     better: impl Fn(f64, f64) -> bool,
@@ -249,11 +253,7 @@ fn worst_over<T>(
             if best.as_ref().is_none_or(|b| better(v, b.0)) {
                 best = Some((
                     v,
-                    format!(
-                        "cam angle {}, phase {}",
-                        deg(theta.to_degrees()),
-                        deg(phase_of(it).to_degrees())
-                    ),
+                    position(theta.to_degrees(), swept, phase_of(it).to_degrees()),
                 ));
             }
         }
@@ -266,6 +266,7 @@ fn limit_rows(
     runs: &[Run],
     sweeps: &[Sweep],
     curvature: &[ContourCurvature; 3],
+    swept: &str,
 ) -> Vec<LimitRow> {
     let mut rows = Vec::new();
     let zip = |r: &Run, f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
@@ -296,7 +297,13 @@ fn limit_rows(
     push(
         "acc_max",
         "largest valve acceleration",
-        worst_over(runs, |r| r.phase, |r| zip(r, &|i| r.acceleration[i]), gt),
+        worst_over(
+            runs,
+            swept,
+            |r| r.phase,
+            |r| zip(r, &|i| r.acceleration[i]),
+            gt,
+        ),
         lim.acc_max,
         Bound::Max,
         "mm/rad²",
@@ -304,7 +311,13 @@ fn limit_rows(
     push(
         "acc_min",
         "smallest (most negative) valve acceleration",
-        worst_over(runs, |r| r.phase, |r| zip(r, &|i| r.acceleration[i]), lt),
+        worst_over(
+            runs,
+            swept,
+            |r| r.phase,
+            |r| zip(r, &|i| r.acceleration[i]),
+            lt,
+        ),
         lim.acc_min,
         Bound::Min,
         "mm/rad²",
@@ -312,7 +325,13 @@ fn limit_rows(
     push(
         "jerk_max",
         "largest |jerk| (continuity of lift, velocity, acceleration)",
-        worst_over(runs, |r| r.phase, |r| zip(r, &|i| r.jerk[i].abs()), gt),
+        worst_over(
+            runs,
+            swept,
+            |r| r.phase,
+            |r| zip(r, &|i| r.jerk[i].abs()),
+            gt,
+        ),
         lim.jerk_max,
         Bound::Max,
         "mm/rad³",
@@ -323,8 +342,8 @@ fn limit_rows(
             let s = &r.summary;
             s.unwanted_lift.map(|u| {
                 let at = match s.unwanted_at_deg {
-                    Some(a) => format!("cam angle {}, phase {}", deg(a), deg(s.phase_deg)),
-                    None => format!("nowhere (phase {})", deg(s.phase_deg)),
+                    Some(a) => position(a, swept, s.phase_deg),
+                    None => format!("nowhere ({swept} {})", deg(s.phase_deg)),
                 };
                 (u, at)
             })
@@ -379,7 +398,7 @@ fn limit_rows(
     push(
         "pressure_angle.cam",
         "largest pressure angle at the cam roller (against the guide)",
-        worst_over(sweeps, |s| s.phase, pa(|p| p.cam), gt),
+        worst_over(sweeps, swept, |s| s.phase, pa(|p| p.cam), gt),
         lim.pressure_angle_cam,
         Bound::Max,
         "deg",
@@ -387,7 +406,7 @@ fn limit_rows(
     push(
         "pressure_angle.eccentric",
         "largest pressure angle at the eccentric roller (against its circle about P1)",
-        worst_over(sweeps, |s| s.phase, pa(|p| p.eccentric), gt),
+        worst_over(sweeps, swept, |s| s.phase, pa(|p| p.eccentric), gt),
         lim.pressure_angle_eccentric,
         Bound::Max,
         "deg",
@@ -395,7 +414,7 @@ fn limit_rows(
     push(
         "pressure_angle.rocker",
         "largest pressure angle at the rocker roller (against its circle about the pivot)",
-        worst_over(sweeps, |s| s.phase, pa(|p| p.rocker), gt),
+        worst_over(sweeps, swept, |s| s.phase, pa(|p| p.rocker), gt),
         lim.pressure_angle_rocker,
         Bound::Max,
         "deg",
@@ -409,6 +428,7 @@ fn clearance_rows(
     design: &Design,
     mech: &Mechanism,
     sweeps: &[Sweep],
+    swept: &str,
 ) -> Vec<LimitRow> {
     use analysis::{Body, Disk};
     let (lever, rocker) = loaded.outlines();
@@ -445,9 +465,8 @@ fn clearance_rows(
                 bound: Bound::Min,
                 unit: "mm",
                 at: format!(
-                    "cam angle {}, phase {}{}",
-                    deg(c.cam_angle.to_degrees()),
-                    deg(c.phase.to_degrees()),
+                    "{}{}",
+                    position(c.cam_angle.to_degrees(), swept, c.phase.to_degrees()),
                     if c.overlap { " (overlap)" } else { "" }
                 ),
             });
