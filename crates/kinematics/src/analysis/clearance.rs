@@ -176,18 +176,13 @@ pub fn clearance(
             .get(1)
             .map_or(1.0, |a| a - sweep.cam_angle[0]);
         let stride = ((COARSE_STEP / step).round() as usize).clamp(1, n);
-        let mut coarse: Option<(usize, Clearance)> = None;
+        let (mut k0, mut local) = (0, None);
         for k in (0..n).step_by(stride) {
             let c = at(sweep, k)?;
-            if coarse
-                .as_ref()
-                .is_none_or(|(_, x)| c.distance < x.distance || c.distance.is_nan())
-            {
-                coarse = Some((k, c));
+            if better(&c, &local) {
+                (k0, local) = (k, Some(c));
             }
         }
-        let Some((k0, c0)) = coarse else { continue };
-        let mut local = Some(c0);
         for j in 1..=2 * stride {
             for k in [(k0 + j) % n, (k0 + n - j % n) % n] {
                 let c = at(sweep, k)?;
