@@ -11,6 +11,7 @@ mod pipeline;
 mod regression;
 mod report;
 mod reread;
+mod snapshot;
 mod strategies;
 mod univalve;
 
