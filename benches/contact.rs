@@ -11,7 +11,7 @@ use std::path::Path;
 fn reference() -> (hvvt_synthesis::Design, Mechanism) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/opening-duration.toml");
     let loaded = Loaded::read(&path).expect("reference spec");
-    let design = hvvt::app::synthesize(&loaded).expect("reference synthesises");
+    let design = loaded.synthesize().expect("reference synthesises");
     let mech = Mechanism::from_design(&design);
     (design, mech)
 }
@@ -66,7 +66,8 @@ fn contact(c: &mut Criterion) {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/opening-duration.toml");
         let loaded = Loaded::read(&path).expect("reference spec");
         b.iter(|| {
-            hvvt::app::synthesize(&loaded)
+            loaded
+                .synthesize()
                 .expect("synth")
                 .layout
                 .eccentric

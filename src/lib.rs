@@ -1,13 +1,13 @@
-//! The `hvvt` command-line tool as a library: the spec (TOML) and the commands, so that the
-//! integration tests and benchmarks drive exactly what the binary runs.
+//! The `hvvt` command-line tool: the spec (TOML), the resolved settings and one module per
+//! command. The engineering lives in the libraries under `crates/`; this package parses
+//! arguments, loads the spec, calls the libraries and writes their outputs.
 //!
 //! Architecture invariant: only this package uses clap and reads the spec; the library crates
 //! under `crates/` know nothing of either.
 
 pub mod app;
 mod args;
-mod check;
-pub mod compare;
-pub mod optimise;
-mod report;
+pub mod commands;
+pub mod error;
+pub mod settings;
 pub mod spec;

@@ -7,9 +7,12 @@
 #![allow(missing_docs)]
 
 use hvvt_geometry::{Point, Vec2};
+use hvvt_kinematics::{Limits, Outlines};
 use hvvt_synthesis::law::{AccelerationLaw, EndJerk, Law};
 use hvvt_synthesis::lift::{LiftCurve, Segment};
-use hvvt_synthesis::{DesignInput, Disk, LayoutInput, Rocker, Sense, SynthesisError, Transfer};
+use hvvt_synthesis::{
+    Design, DesignInput, Disk, LayoutInput, Rocker, Sense, SynthesisError, Transfer,
+};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -48,9 +51,96 @@ pub struct Spec {
     #[serde(default)]
     pub export: ExportSpec,
     #[serde(default)]
-    pub limits: crate::check::LimitsSpec,
+    pub limits: LimitsSpec,
     #[serde(default)]
     pub optimise: OptimiseSpec,
+}
+
+/// The `[limits]` table of the spec. Every field has a default; angles are in degrees,
+/// lengths in mm, derivatives per cam radian.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct LimitsSpec {
+    /// Largest valve acceleration allowed, mm/rad² (per cam radian). Default +70, the paper's
+    /// maximum closing acceleration.
+    pub acc_max: f64,
+    /// Smallest (most negative) valve acceleration allowed, mm/rad². Default −26, the limit the
+    /// paper carries over from UniValve (valve-spring force).
+    pub acc_min: f64,
+    /// Largest |jerk| allowed, mm/rad³. Default 1000: the motion laws of DESIGN §7 at 9 mm
+    /// stay below 500 down to 60° flanks (4-5-6-7: 411; the reference's 93°: 110); a step in
+    /// acceleration, velocity or lift shows at the 0.1° step as a spike above it (a closing
+    /// that overlaps the other disk's flank by 13° leaves a 2 mm/rad² step: 1177).
+    pub jerk_max: f64,
+    /// Largest valve lift allowed outside the intended event, mm. Default 0.01.
+    pub unwanted_lift: f64,
+    /// Extra margin on the undercut check, mm: a convex pitch radius of curvature must be at
+    /// least roller radius + margin. Default 0 (the undercut limit itself; DESIGN §8 gives
+    /// 2–3 × the roller radius as a rule of thumb).
+    pub undercut_margin: f64,
+    /// EDM wire radius, mm. Default 0.125 (0.25 mm wire).
+    pub wire_radius: f64,
+    /// EDM spark gap (overcut per side), mm. Default 0.03. A concave contour radius must be at
+    /// least wire radius + spark gap.
+    pub spark_gap: f64,
+    /// Largest pressure angle at the cam roller (normal against the guide tangent), degrees.
+    /// Default 30 (the usual limit of a translating roller follower).
+    pub pressure_angle_cam: f64,
+    /// Largest pressure angle at the eccentric roller (normal against the tangent of its circle
+    /// about the cam-roller axle), degrees. Default 30.
+    pub pressure_angle_eccentric: f64,
+    /// Largest pressure angle at the rocker roller (working-curve normal against the tangent of
+    /// the roller's circle about the rocker pivot), degrees. Default 35 (the usual limit of a
+    /// pivoting roller follower).
+    pub pressure_angle_rocker: f64,
+    /// Smallest gap between a disk contour and the lever or rocker body, mm, checked where
+    /// the spec gives `lever.outline` / `rocker.outline`. Default 0.5.
+    pub clearance: f64,
+    /// Phase range `[from, to]` over which the limits must hold, degrees. Default
+    /// `simulation.phase`.
+    pub phase: Option<[f64; 2]>,
+    /// Phase step over that range, degrees. Default `simulation.phase_step`.
+    pub phase_step: Option<f64>,
+}
+
+impl Default for LimitsSpec {
+    fn default() -> Self {
+        let l = Limits::default();
+        LimitsSpec {
+            acc_max: l.acc_max,
+            acc_min: l.acc_min,
+            jerk_max: l.jerk_max,
+            unwanted_lift: l.unwanted_lift,
+            undercut_margin: l.undercut_margin,
+            wire_radius: l.wire_radius,
+            spark_gap: l.spark_gap,
+            pressure_angle_cam: l.pressure_angle_cam,
+            pressure_angle_eccentric: l.pressure_angle_eccentric,
+            pressure_angle_rocker: l.pressure_angle_rocker,
+            clearance: l.clearance,
+            phase: None,
+            phase_step: None,
+        }
+    }
+}
+
+impl LimitsSpec {
+    /// The limits as the library takes them (the phase range is a simulation setting).
+    pub fn to_limits(&self) -> Limits {
+        Limits {
+            acc_max: self.acc_max,
+            acc_min: self.acc_min,
+            jerk_max: self.jerk_max,
+            unwanted_lift: self.unwanted_lift,
+            undercut_margin: self.undercut_margin,
+            wire_radius: self.wire_radius,
+            spark_gap: self.spark_gap,
+            pressure_angle_cam: self.pressure_angle_cam,
+            pressure_angle_eccentric: self.pressure_angle_eccentric,
+            pressure_angle_rocker: self.pressure_angle_rocker,
+            clearance: self.clearance,
+        }
+    }
 }
 
 /// `[optimise]`: the settings of `hvvt optimise` (every field optional; the command-line flags
@@ -409,18 +499,33 @@ impl Loaded {
         Ok(())
     }
 
-    /// The part outlines for the clearance check, `(lever, rocker)`: closed polygons (the last
-    /// point joins the first), head frame in the reference configuration, mm; validated when
-    /// the spec was parsed (at least 3 points, finite).
-    pub fn outlines(&self) -> (Option<Vec<Point>>, Option<Vec<Point>>) {
+    /// The part outlines for the clearance check: closed polygons (the last point joins the
+    /// first), head frame in the reference configuration, mm; validated when the spec was
+    /// parsed (at least 3 points, finite).
+    pub fn outlines(&self) -> Outlines {
         let conv = |o: &Option<Vec<[f64; 2]>>| {
             o.as_ref()
                 .map(|v| v.iter().map(|p| Point::new(p[0], p[1])).collect())
         };
-        (
-            conv(&self.spec.lever.outline),
-            conv(&self.spec.rocker.outline),
-        )
+        Outlines {
+            lever: conv(&self.spec.lever.outline),
+            rocker: conv(&self.spec.rocker.outline),
+        }
+    }
+
+    /// The limits of `[limits]`.
+    pub fn limits(&self) -> Limits {
+        self.spec.limits.to_limits()
+    }
+
+    /// Synthesises the design the spec describes; errors are located in the spec.
+    ///
+    /// # Errors
+    ///
+    /// A field out of range, or a synthesis that fails ([`Loaded::synthesis_error`]).
+    pub fn synthesize(&self) -> Result<Design, SpecError> {
+        let input = self.design_input()?;
+        Design::synthesize(&input).map_err(|e| self.synthesis_error(&e))
     }
 
     /// Whether the eccentric is static (UniValve): the simulation sweeps its control angle.

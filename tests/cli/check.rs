@@ -110,7 +110,7 @@ fn clearance_matches_a_brute_force_polygon_distance() {
         .unwrap_or_else(|| panic!("no phase in {at}"));
     let (design, mech) = crate::reference();
     let loaded = hvvt::spec::Loaded::read(&profile("opening-duration.toml")).unwrap();
-    let body = loaded.outlines().0.unwrap();
+    let body = loaded.outlines().lever.unwrap();
     let cam: Vec<_> = design
         .cam
         .samples

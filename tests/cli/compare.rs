@@ -144,18 +144,3 @@ fn bad_input_exits_2_naming_the_field_and_writes_nothing() {
         assert!(!out.exists(), "partial output");
     }
 }
-
-#[test]
-fn duration_at_lift_interpolates_between_members() {
-    use hvvt::compare::{duration_at_lift, FamilyPoint};
-    let p = |l: f64, d: f64| FamilyPoint {
-        angle_deg: 0.0,
-        max_lift: l,
-        duration_degca: d,
-        closing_acc: None,
-    };
-    let pts = [p(9.0, 300.0), p(3.0, 180.0), p(1.0, 120.0)];
-    assert_eq!(duration_at_lift(&pts, 2.0), Some(150.0));
-    assert_eq!(duration_at_lift(&pts, 3.0), Some(180.0));
-    assert_eq!(duration_at_lift(&pts, 10.0), None);
-}

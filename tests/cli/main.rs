@@ -46,7 +46,7 @@ pub fn reference() -> &'static (Design, Mechanism) {
     R.get_or_init(|| {
         let loaded =
             Loaded::read(&profile("opening-duration.toml")).expect("reference spec parses");
-        let design = hvvt::app::synthesize(&loaded).expect("reference synthesises");
+        let design = loaded.synthesize().expect("reference synthesises");
         let mech = Mechanism::from_design(&design);
         (design, mech)
     })

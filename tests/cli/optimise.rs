@@ -76,7 +76,7 @@ fn an_acceleration_law_cam_synthesises_and_its_round_trip_is_the_law() {
     let d = tempfile::tempdir().unwrap();
     let spec = acceleration_cam_spec(d.path());
     let loaded = Loaded::read(&spec).expect("the spec parses");
-    let design = hvvt::app::synthesize(&loaded).expect("it synthesises");
+    let design = loaded.synthesize().expect("it synthesises");
     let mech = Mechanism::from_design(&design);
     // The laws as the library builds them from the same shapes, independently of the spec.
     let rise = AccelerationLaw::from_valve_shape(None, &RISE_SHAPE, EndJerk::Zero, false).unwrap();
@@ -236,7 +236,7 @@ fn pasted_acceleration_segments_give_a_design_within_the_acceleration_limits() {
         &with_segments(&reference_text(), "cam.lift", toml),
     );
     let loaded = Loaded::read(&pasted).expect("the pasted segments parse");
-    let design = hvvt::app::synthesize(&loaded).expect("the pasted spec synthesises");
+    let design = loaded.synthesize().expect("the pasted spec synthesises");
     // The input curve is the optimum: flanks and extremes within the limits, exactly.
     let (lo, hi) = design.cam_lift.acceleration_extremes();
     eprintln!("pasted cam input curve: acceleration {lo:.9} .. {hi:.9} mm/rad²");

@@ -46,7 +46,7 @@ fn files_under(dir: &Path, base: &Path, out: &mut Vec<PathBuf>) {
 fn normalise(text: &str, out: &Path) -> String {
     let text = text.replace(out.to_str().unwrap(), "$OUT");
     text.lines()
-        .map(|l| {
+        .filter_map(|l| {
             // "solver: 31051 iterations, 50634 evaluations, 398 ms" → "… ms" masked.
             match l.rfind(", ") {
                 Some(k) if l.ends_with(" ms") && l.contains("solver:") => {
@@ -58,7 +58,6 @@ fn normalise(text: &str, out: &Path) -> String {
                 _ => Some(l.to_string()),
             }
         })
-        .filter_map(|l| l)
         .collect::<Vec<_>>()
         .join("\n")
 }

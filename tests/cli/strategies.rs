@@ -8,7 +8,7 @@ use hvvt_synthesis::Design;
 
 fn load(name: &str) -> (Design, Mechanism, Vec<f64>) {
     let loaded = Loaded::read(&profile(name)).unwrap();
-    let design = hvvt::app::synthesize(&loaded).unwrap();
+    let design = loaded.synthesize().unwrap();
     let mech = Mechanism::from_design(&design);
     let sim = &loaded.spec.simulation;
     let [from, to] = sim.phase.unwrap();

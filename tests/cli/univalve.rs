@@ -6,7 +6,7 @@ use hvvt_kinematics::{Mechanism, Run, RunOptions};
 
 fn univalve() -> (hvvt_synthesis::Design, Mechanism) {
     let loaded = Loaded::read(&profile("univalve.toml")).unwrap();
-    let design = hvvt::app::synthesize(&loaded).unwrap();
+    let design = loaded.synthesize().unwrap();
     let mech = Mechanism::from_design(&design);
     (design, mech)
 }
@@ -201,7 +201,7 @@ fn outlines_are_parsed_and_validated() {
         "pad_radius = 10.0\noutline = [[-5.0, -5.0], [45.0, -5.0], [45.0, 12.0], [-5.0, 8.0]]",
     );
     let l = Loaded::read(&spec).unwrap();
-    let (lever, rocker) = l.outlines();
+    let hvvt_kinematics::Outlines { lever, rocker } = l.outlines();
     assert!(lever.is_none());
     assert_eq!(rocker.unwrap().len(), 4);
     let spec = univalve_variant(

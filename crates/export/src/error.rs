@@ -33,6 +33,36 @@ pub enum ExportError {
         /// Bore diameter, mm.
         bore_diameter: f64,
     },
+    /// A step of building a file failed on a geometric construction (e.g. "cam contour arc
+    /// fit"); shown as "what: cause".
+    Step {
+        /// What was being built.
+        what: String,
+        /// The geometry error.
+        source: GeometryError,
+    },
+    /// A value the drawing takes from a spec field is missing or unusable; the caller locates
+    /// the field.
+    Field {
+        /// The spec field, e.g. `cam.bore_diameter`.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// Building a part failed (e.g. "lever drawing"); shown as "what: cause".
+    Part {
+        /// The part.
+        what: &'static str,
+        /// The cause.
+        source: Box<ExportError>,
+    },
+    /// A chart could not be rendered; shown as "plot name: cause".
+    Plot {
+        /// The figure's name.
+        name: String,
+        /// The cause.
+        source: crate::plot::PlotError,
+    },
     /// An argument is out of range (the message says which).
     InvalidArgument(String),
     /// The drawing is not writable as it stands (the message says why).
@@ -70,6 +100,10 @@ impl fmt::Display for ExportError {
                 "no DIN 6885 hub keyway tabulated for a bore of {bore_diameter:.3} mm \
                  (table: >12-17, >17-22, >22-30 mm); give the keyway width and depth explicitly"
             ),
+            ExportError::Step { what, source } => write!(f, "{what}: {source}"),
+            ExportError::Field { field, reason } => write!(f, "{field}: {reason}"),
+            ExportError::Part { what, source } => write!(f, "{what}: {source}"),
+            ExportError::Plot { name, source } => write!(f, "plot {name}: {source}"),
             ExportError::InvalidArgument(m) => write!(f, "invalid argument: {m}"),
             ExportError::InvalidDrawing(m) => write!(f, "invalid drawing: {m}"),
             ExportError::Io(path, e) => write!(f, "cannot write {path}: {e}"),
@@ -80,7 +114,9 @@ impl fmt::Display for ExportError {
 impl std::error::Error for ExportError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            ExportError::Geometry(e) => Some(e),
+            ExportError::Geometry(e) | ExportError::Step { source: e, .. } => Some(e),
+            ExportError::Part { source, .. } => Some(source.as_ref()),
+            ExportError::Plot { source, .. } => Some(source),
             ExportError::Io(_, e) => Some(e),
             _ => None,
         }

@@ -1,12 +1,18 @@
 //! File formats of hvvt: CSV tables, DXF and SVG part drawings, plots and the HTML report.
 //!
-//! Architecture invariant: only this crate knows file formats; it computes no kinematics.
+//! Architecture invariant: only this crate knows file formats; it renders what the libraries
+//! computed (designs, runs, evaluations, comparisons) and solves nothing itself.
 
+pub mod checks;
+pub mod comparison;
+pub mod design_files;
+pub mod design_report;
 pub mod dxf;
 mod error;
 pub use error::ExportError;
 pub mod part;
 pub mod plot;
 pub mod report;
+pub mod summary;
 pub mod svg;
 pub mod table;

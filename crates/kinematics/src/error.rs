@@ -17,6 +17,13 @@ pub enum KinematicsError {
         /// The solver's diagnostics.
         source: GeometryError,
     },
+    /// A geometric construction an analysis needs failed.
+    Geometry {
+        /// What was being built, e.g. "working curve zero-lift arc".
+        what: &'static str,
+        /// The geometry error.
+        source: GeometryError,
+    },
     /// A run option is out of range.
     Option {
         /// The option, as the CLI names it.
@@ -33,6 +40,7 @@ impl fmt::Display for KinematicsError {
                 f,
                 "{stage} solve failed at cam angle {cam_angle_deg:.3}°, phase {phase_deg:.3}°: {source}"
             ),
+            KinematicsError::Geometry { what, source } => write!(f, "{what}: {source}"),
             KinematicsError::Option { field, reason } => write!(f, "{field}: {reason}"),
         }
     }
@@ -41,7 +49,9 @@ impl fmt::Display for KinematicsError {
 impl std::error::Error for KinematicsError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            KinematicsError::Solve { source, .. } => Some(source),
+            KinematicsError::Solve { source, .. } | KinematicsError::Geometry { source, .. } => {
+                Some(source)
+            }
             KinematicsError::Option { .. } => None,
         }
     }

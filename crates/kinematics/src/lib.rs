@@ -12,9 +12,13 @@
 
 pub mod analysis;
 mod error;
+pub mod family;
+pub mod limits;
 mod run;
 
 pub use error::KinematicsError;
+pub use family::{simulate_family, Comparison, Family, FamilyPoint, Swept};
+pub use limits::{Bound, Evaluation, LimitRow, Limits, Outlines};
 pub use run::{Run, RunOptions, Summary};
 
 use hvvt_geometry::{roots, Circle, GeometryError, Point, PolarCurve, Rigid, Rot, Vec2};
@@ -222,6 +226,23 @@ impl Mechanism {
             pose,
             contact,
         })
+    }
+
+    /// The position at cam angle `theta` and phase `phase` (radians), reached by continuation
+    /// from the reference configuration in steps of at most 0.5° (for one position, e.g. a
+    /// drawing, without a run before it).
+    ///
+    /// # Errors
+    ///
+    /// As [`Mechanism::solve`], at the first step that fails.
+    pub fn solve_from_reference(&self, theta: f64, phase: f64) -> Result<State, KinematicsError> {
+        let mut hint = self.reference_hint();
+        let steps = (theta / 0.5f64.to_radians()).ceil().max(1.0) as usize;
+        let mut state = self.solve(0.0, phase, &mut hint)?;
+        for k in 1..=steps {
+            state = self.solve(theta * k as f64 / steps as f64, phase, &mut hint)?;
+        }
+        Ok(state)
     }
 
     /// The lever pose for given roller axles (a convenience for drawings).

@@ -1,7 +1,7 @@
-//! `hvvt check`: every limit of the spec, with value, limit, margin and where.
-//!
-//! The limits (the spec's `[limits]` table, [`LimitsSpec`]) are checked over the phase range
-//! (`limits.phase`, default `simulation.phase`) at the simulation's cam-angle step:
+//! The limits of a design and their evaluation over its phase (or control-angle) range:
+//! accelerations, jerk, zero-lift integrity, undercut and concave radii, pressure angles and
+//! the clearance between disks and bodies, each as a [`LimitRow`] with value, bound, margin,
+//! unit and where.
 //!
 //! | limit | value | holds when |
 //! |---|---|---|
@@ -12,24 +12,20 @@
 //! | `<part>.undercut` | smallest convex pitch radius of curvature | value ≥ roller radius + margin |
 //! | `<part>.concave` | smallest concave contour radius of curvature | value ≥ wire radius + spark gap |
 //! | `pressure_angle.<contact>` | largest pressure angle at the cam, eccentric, rocker roller | value ≤ limit |
+//! | `clearance.<disk>_<body>` | smallest gap between a disk contour and a body outline | value ≥ limit |
 //!
 //! Margin is the distance to the limit, positive when the limit holds.
 
-use crate::app::{simulate, synthesize, AppError, SimSettings};
-use crate::spec::Loaded;
-use hvvt_export::table::to_json;
-use hvvt_kinematics::analysis::{self, ContourCurvature, Sweep};
-use hvvt_kinematics::{Mechanism, Run};
+use crate::analysis::{self, ContourCurvature, Sweep};
+use crate::family::{simulate_family, Swept};
+use crate::{KinematicsError, Mechanism, Run, RunOptions};
+use hvvt_geometry::Point;
 use hvvt_synthesis::Design;
-use serde::Deserialize;
-use serde_json::json;
-use std::process::ExitCode;
 
-/// The `[limits]` table of the spec. Every field has a default; angles are in degrees,
-/// lengths in mm, derivatives per cam radian.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(default, deny_unknown_fields)]
-pub struct LimitsSpec {
+/// The limits a design is checked against. Every field has a default ([`Limits::default`]);
+/// angles are in degrees, lengths in mm, derivatives per cam radian.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limits {
     /// Largest valve acceleration allowed, mm/rad² (per cam radian). Default +70, the paper's
     /// maximum closing acceleration.
     pub acc_max: f64,
@@ -65,16 +61,11 @@ pub struct LimitsSpec {
     /// Smallest gap between a disk contour and the lever or rocker body, mm, checked where
     /// the spec gives `lever.outline` / `rocker.outline`. Default 0.5.
     pub clearance: f64,
-    /// Phase range `[from, to]` over which the limits must hold, degrees. Default
-    /// `simulation.phase`.
-    pub phase: Option<[f64; 2]>,
-    /// Phase step over that range, degrees. Default `simulation.phase_step`.
-    pub phase_step: Option<f64>,
 }
 
-impl Default for LimitsSpec {
+impl Default for Limits {
     fn default() -> Self {
-        LimitsSpec {
+        Limits {
             acc_max: 70.0,
             acc_min: -26.0,
             jerk_max: 1000.0,
@@ -86,8 +77,6 @@ impl Default for LimitsSpec {
             pressure_angle_eccentric: 30.0,
             pressure_angle_rocker: 35.0,
             clearance: 0.5,
-            phase: None,
-            phase_step: None,
         }
     }
 }
@@ -135,14 +124,26 @@ impl LimitRow {
     }
 }
 
+/// Body outlines for the clearance check: closed polygons (the last point joins the first),
+/// head frame in the reference configuration, mm. A missing outline is not checked.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outlines {
+    /// The intermediate lever's body.
+    pub lever: Option<Vec<Point>>,
+    /// The rocker's body.
+    pub rocker: Option<Vec<Point>>,
+}
+
 /// Everything the check (and the report) computes for a design over its phase range.
 pub struct Evaluation {
     /// The synthesised design.
     pub design: Design,
     /// Its mechanism.
     pub mech: Mechanism,
-    /// The cam-angle step and threshold used.
-    pub settings: SimSettings,
+    /// The phases (or control angles) evaluated, degrees, as given.
+    pub phases_deg: Vec<f64>,
+    /// The cam-angle step (radians) and threshold used.
+    pub options: RunOptions,
     /// One run per phase.
     pub runs: Vec<Run>,
     /// One sweep (states and pressure angles) per phase.
@@ -153,61 +154,75 @@ pub struct Evaluation {
     pub rows: Vec<LimitRow>,
 }
 
-/// The phase argument for [`SimSettings::resolve`]: the limits' range, else the simulation's.
-fn phase_arg(loaded: &Loaded) -> Option<String> {
-    let l = &loaded.spec.limits;
-    let sim = &loaded.spec.simulation;
-    let [a, b] = l.phase.or(sim.phase)?;
-    Some(format!(
-        "{a}:{b}:{}",
-        l.phase_step.unwrap_or(sim.phase_step)
-    ))
-}
+impl Evaluation {
+    /// Synthesised `design` simulated at every angle of `phases_deg` (phases, or control
+    /// angles of a static eccentric; degrees) with `options`, and checked against `limits`
+    /// (clearance rows for every outline given).
+    ///
+    /// # Errors
+    ///
+    /// A bad run option or a failed contact solve ([`KinematicsError`]).
+    pub fn evaluate(
+        design: Design,
+        phases_deg: Vec<f64>,
+        options: RunOptions,
+        limits: &Limits,
+        outlines: &Outlines,
+    ) -> Result<Evaluation, KinematicsError> {
+        let mech = Mechanism::from_design(&design);
+        let runs = simulate_family(&design, &mech, &phases_deg, &options)?;
+        let sweeps = phases_deg
+            .iter()
+            .map(|&p| analysis::sweep(&mech, p.to_radians(), options.step))
+            .collect::<Result<Vec<_>, _>>()?;
+        let wc = analysis::working_curvature(&design.working, &design.layout, 200, 1000).map_err(
+            |source| KinematicsError::Geometry {
+                what: "working curve zero-lift arc",
+                source,
+            },
+        )?;
+        let curvature = [
+            analysis::disk_curvature(&design.cam),
+            analysis::disk_curvature(&design.eccentric),
+            wc,
+        ];
+        let swept = Swept::of(&mech).noun();
+        let mut rows = limit_rows(limits, &runs, &sweeps, &curvature, swept);
+        rows.extend(clearance_rows(
+            &design,
+            &mech,
+            &sweeps,
+            outlines,
+            limits.clearance,
+            swept,
+        ));
+        Ok(Evaluation {
+            design,
+            mech,
+            phases_deg,
+            options,
+            runs,
+            sweeps,
+            curvature,
+            rows,
+        })
+    }
 
-/// Synthesises, simulates and checks the design at `phase` (a `--phase` argument) or over the
-/// limits' phase range.
-///
-/// # Errors
-///
-/// Bad settings, a failed synthesis or solve.
-pub fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluation, AppError> {
-    let phase = phase.map(str::to_string).or_else(|| phase_arg(loaded));
-    let settings = SimSettings::resolve(loaded, phase.as_deref(), None, None)?;
-    let design = synthesize(loaded)?;
-    let mech = Mechanism::from_design(&design);
-    let runs = simulate(&design, &mech, &settings)?;
-    let sweeps = settings
-        .phases_deg
-        .iter()
-        .map(|&p| analysis::sweep(&mech, p.to_radians(), settings.options.step))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| AppError(e.to_string()))?;
-    let wc = analysis::working_curvature(&design.working, &design.layout, 200, 1000)
-        .map_err(|e| AppError(format!("working curve zero-lift arc: {e}")))?;
-    let curvature = [
-        analysis::disk_curvature(&design.cam),
-        analysis::disk_curvature(&design.eccentric),
-        wc,
-    ];
-    // A static eccentric is swept over its control angle, not a phase.
-    let swept = if design.layout.static_eccentric.is_some() {
-        "control angle"
-    } else {
-        "phase"
-    };
-    let mut rows = limit_rows(&loaded.spec.limits, &runs, &sweeps, &curvature, swept);
-    rows.extend(clearance_rows(loaded, &design, &mech, &sweeps, swept));
-    Ok(Evaluation {
-        design,
-        mech,
-        settings,
-        runs,
-        sweeps,
-        curvature,
-        rows,
-    })
-}
+    /// What the evaluation sweeps.
+    pub fn swept(&self) -> Swept {
+        Swept::of(&self.mech)
+    }
 
+    /// Whether every limit holds.
+    pub fn pass(&self) -> bool {
+        self.rows.iter().all(LimitRow::pass)
+    }
+
+    /// The rows whose limit is exceeded.
+    pub fn failed(&self) -> Vec<&LimitRow> {
+        self.rows.iter().filter(|r| !r.pass()).collect()
+    }
+}
 fn deg(x: f64) -> String {
     format!("{:.1}°", x)
 }
@@ -262,7 +277,7 @@ fn worst_over<T>(
 }
 
 fn limit_rows(
-    lim: &LimitsSpec,
+    lim: &Limits,
     runs: &[Run],
     sweeps: &[Sweep],
     curvature: &[ContourCurvature; 3],
@@ -422,17 +437,17 @@ fn limit_rows(
     rows
 }
 
-/// One row per (disk, body outline) pair the spec gives: the smallest gap over the sweeps.
+/// One row per (disk, body outline) pair given: the smallest gap over the sweeps.
 fn clearance_rows(
-    loaded: &Loaded,
     design: &Design,
     mech: &Mechanism,
     sweeps: &[Sweep],
+    outlines: &Outlines,
+    limit: f64,
     swept: &str,
 ) -> Vec<LimitRow> {
     use analysis::{Body, Disk};
-    let (lever, rocker) = loaded.outlines();
-    let contour = |p: &hvvt_synthesis::DiskProfile| -> Vec<hvvt_geometry::Point> {
+    let contour = |p: &hvvt_synthesis::DiskProfile| -> Vec<Point> {
         // Every 5th synthesis sample (0.5° at the default step): chord error below 4e-4 mm.
         p.samples
             .iter()
@@ -445,8 +460,8 @@ fn clearance_rows(
         ("eccentric", Disk::Eccentric, contour(&design.eccentric)),
     ];
     let bodies = [
-        ("lever", Body::Lever, lever),
-        ("rocker", Body::Rocker, rocker),
+        ("lever", Body::Lever, &outlines.lever),
+        ("rocker", Body::Rocker, &outlines.rocker),
     ];
     let mut rows = Vec::new();
     for (dname, disk, pts) in &disks {
@@ -461,7 +476,7 @@ fn clearance_rows(
                     "smallest gap between the {dname} contour and the {bname} body (0: they overlap)"
                 ),
                 value: Some(c.distance),
-                limit: loaded.spec.limits.clearance,
+                limit,
                 bound: Bound::Min,
                 unit: "mm",
                 at: format!(
@@ -473,160 +488,4 @@ fn clearance_rows(
         }
     }
     rows
-}
-
-fn num(x: Option<f64>) -> String {
-    match x {
-        Some(v) if v.abs() >= 1e4 => format!("{v:.4e}"),
-        Some(v) => format!("{v:.4}"),
-        None => "-".into(),
-    }
-}
-
-/// The check as text cells: limit, value, limit, margin, unit, where, status.
-pub fn table_cells(rows: &[LimitRow]) -> (Vec<String>, Vec<Vec<String>>) {
-    let header = [
-        "limit", "value", "bound", "margin", "unit", "where", "status",
-    ]
-    .map(String::from)
-    .to_vec();
-    let cells = rows
-        .iter()
-        .map(|r| {
-            let op = match r.bound {
-                Bound::Max => "≤",
-                Bound::Min => "≥",
-            };
-            vec![
-                r.name.clone(),
-                num(r.value),
-                format!("{op} {}", num(Some(r.limit))),
-                num(r.margin()),
-                r.unit.to_string(),
-                r.at.clone(),
-                if r.pass() { "ok" } else { "FAIL" }.to_string(),
-            ]
-        })
-        .collect();
-    (header, cells)
-}
-
-/// The check as an aligned text table.
-pub fn text_table(rows: &[LimitRow]) -> String {
-    let (header, cells) = table_cells(rows);
-    let mut width: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
-    for row in &cells {
-        for (w, c) in width.iter_mut().zip(row) {
-            *w = (*w).max(c.chars().count());
-        }
-    }
-    let line = |row: &[String]| -> String {
-        let mut s = String::new();
-        for (k, (c, w)) in row.iter().zip(&width).enumerate() {
-            let pad = w - c.chars().count();
-            // Numbers right-aligned, text left-aligned.
-            if (1..=3).contains(&k) {
-                s += &" ".repeat(pad);
-                s += c;
-            } else {
-                s += c;
-                s += &" ".repeat(pad);
-            }
-            s += "  ";
-        }
-        s.trim_end().to_string() + "\n"
-    };
-    let mut out = line(&header);
-    for row in &cells {
-        out += &line(row);
-    }
-    out
-}
-
-fn json_value(x: Option<f64>) -> serde_json::Value {
-    match x {
-        Some(v) if v.is_finite() => json!(v),
-        Some(v) => json!(v.to_string()),
-        None => serde_json::Value::Null,
-    }
-}
-
-/// The check as JSON: `{design, pass, phases_deg, limits: [{name, description, value, limit,
-/// bound, margin, unit, where, pass}]}`.
-pub fn json_report(loaded: &Loaded, ev: &Evaluation) -> Result<String, AppError> {
-    let limits: Vec<_> = ev
-        .rows
-        .iter()
-        .map(|r| {
-            json!({
-                "name": r.name,
-                "description": r.description,
-                "value": json_value(r.value),
-                "limit": r.limit,
-                "bound": match r.bound { Bound::Max => "max", Bound::Min => "min" },
-                "margin": json_value(r.margin()),
-                "unit": r.unit,
-                "where": r.at,
-                "pass": r.pass(),
-            })
-        })
-        .collect();
-    let v = json!({
-        "design": loaded.design_id(),
-        "pass": ev.rows.iter().all(LimitRow::pass),
-        "phases_deg": ev.settings.phases_deg,
-        "cam_angle_step_deg": ev.settings.options.step.to_degrees(),
-        "limits": limits,
-    });
-    to_json(&v).map_err(|e| AppError(format!("check JSON: {e}")))
-}
-
-/// Runs the check: prints the table (or JSON) and returns exit code 0 when every limit holds,
-/// 1 otherwise.
-///
-/// # Errors
-///
-/// Bad settings, a failed synthesis or solve (exit code 2 from the caller).
-pub fn run(loaded: &Loaded, json: bool) -> Result<ExitCode, AppError> {
-    let ev = evaluate(loaded, None)?;
-    let failed: Vec<&str> = ev
-        .rows
-        .iter()
-        .filter(|r| !r.pass())
-        .map(|r| r.name.as_str())
-        .collect();
-    if json {
-        println!("{}", json_report(loaded, &ev)?);
-    } else {
-        let phases = &ev.settings.phases_deg;
-        let (over, unit) = if ev.design.layout.static_eccentric.is_some() {
-            ("control angle", "control angles")
-        } else {
-            ("phase", "phases")
-        };
-        println!(
-            "{}: limits over {over} {}..{} ({} {unit}), cam-angle step {}°",
-            loaded.design_id(),
-            deg(phases.first().copied().unwrap_or(0.0)),
-            deg(phases.last().copied().unwrap_or(0.0)),
-            phases.len(),
-            ev.settings.options.step.to_degrees()
-        );
-        print!("{}", text_table(&ev.rows));
-        if failed.is_empty() {
-            println!("all {} limits hold", ev.rows.len());
-        } else {
-            println!(
-                "{} of {} limits exceeded: {}",
-                failed.len(),
-                ev.rows.len(),
-                failed.join(", ")
-            );
-        }
-    }
-    Ok(if failed.is_empty() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
 }

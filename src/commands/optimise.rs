@@ -10,7 +10,7 @@
 //! plateau + fall, degrees of the disk's own angle) defaults to the chosen curve's current one,
 //! and the base dwell before its rise is kept.
 
-use crate::app::AppError;
+use crate::error::AppError;
 use crate::spec::{Loaded, SegmentSpec};
 use hvvt_export::table::to_json;
 use hvvt_synthesis::law::{EndJerk, Law};
@@ -662,7 +662,8 @@ pub fn segments_toml(segs: &[PasteSegment]) -> String {
 ///
 /// Bad settings (naming the flag or field), an infeasible budget, a solver that did not
 /// converge.
-pub fn run(loaded: &Loaded, flags: &Flags) -> Result<ExitCode, AppError> {
+pub fn run(spec: &std::path::Path, flags: &Flags) -> Result<ExitCode, AppError> {
+    let loaded = &Loaded::read(spec)?;
     let s = Settings::resolve(loaded, flags)?;
     let (o, elapsed) = optimise(loaded, &s)?;
     let segs = paste_segments(&o, &s).map_err(|e| s.event.error(loaded, e))?;

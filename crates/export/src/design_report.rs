@@ -1,32 +1,63 @@
-//! `hvvt report`: the self-contained HTML report — the layout drawn to scale, the contours
-//! with curvature combs, the lift, velocity and acceleration families over the phase range,
-//! the paper's Figure 13, pressure angles, zero-lift integrity and the check table.
+//! The design report's content: every section and figure of `hvvt report`, from an
+//! [`Evaluation`] — the check table, the layout drawn to scale, the contours with curvature
+//! combs, the lift, velocity and acceleration families over the phase range, the paper's
+//! Figure 13, pressure angles and zero-lift integrity.
 
-use crate::app::{commit, AppError};
-use crate::check::{self, Evaluation, LimitRow};
-use crate::spec::Loaded;
-use hvvt_export::plot::{render_svg, Chart, LimitLine, Series};
-use hvvt_export::report::{Block, Report, Section};
-use hvvt_export::table::Outputs;
+use crate::checks;
+use crate::plot::{render_svg, Chart, LimitLine, Series};
+use crate::report::{Block, Report, Section};
+use crate::summary::summary_table;
+use crate::ExportError;
 use hvvt_geometry::{Point, Rot, Vec2};
 use hvvt_kinematics::analysis::{self, ContourCurvature};
+use hvvt_kinematics::{Evaluation, LimitRow, Limits, Run, Swept};
+use hvvt_synthesis::DiskProfile;
 use std::fmt::Write as _;
-use std::path::Path;
-use std::process::{Command, ExitCode};
 
 const W: u32 = 900;
 const H: u32 = 420;
 
-/// A named SVG of the report (also the PNG file name).
-struct Figure {
-    name: String,
-    svg: String,
-    width: u32,
-    height: u32,
+/// A named figure of the report: its SVG and the pixel size to render it at (the name is also
+/// the file name of `report --png`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// File stem, e.g. `lift` or `comb-cam`.
+    pub name: String,
+    /// The SVG document.
+    pub svg: String,
+    /// Width, px.
+    pub width: u32,
+    /// Height, px.
+    pub height: u32,
 }
 
-fn plot(name: &str, chart: &Chart) -> Result<Figure, AppError> {
-    let svg = render_svg(chart, W, H).map_err(|e| AppError(format!("plot {name}: {e}")))?;
+/// What the report says about the design besides the evaluation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportMeta {
+    /// The design id.
+    pub id: String,
+    /// The design's name.
+    pub name: String,
+    /// Where the design came from (the spec path), for the text.
+    pub source: String,
+    /// The limits the evaluation checked (drawn as limit lines).
+    pub limits: Limits,
+}
+
+/// The report: the HTML page and its figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignReport {
+    /// The self-contained HTML document.
+    pub html: String,
+    /// Every figure of the page, in page order.
+    pub figures: Vec<Figure>,
+}
+
+fn plot(name: &str, chart: &Chart) -> Result<Figure, ExportError> {
+    let svg = render_svg(chart, W, H).map_err(|source| ExportError::Plot {
+        name: name.into(),
+        source,
+    })?;
     Ok(Figure {
         name: name.into(),
         svg,
@@ -39,31 +70,23 @@ fn phase_name(phase_deg: f64) -> String {
     format!("φ = {phase_deg}°")
 }
 
-/// Writes the report (and with `png` the figures as PNG).
+/// The report of an evaluated design: the check table, the layout drawn to scale, the contours
+/// with curvature combs, the lift, velocity and acceleration families, the paper's Figure 13,
+/// pressure angles and zero-lift integrity.
 ///
 /// The layout is drawn at the middle phase of the range, at the cam angle of its maximum lift.
 ///
 /// # Errors
 ///
-/// Bad settings, a failed synthesis or solve, an unwritable output.
-pub fn run(
-    loaded: &Loaded,
-    phase: Option<&str>,
-    output: &Path,
-    png: Option<&Path>,
-) -> Result<ExitCode, AppError> {
-    let ev = check::evaluate(loaded, phase)?;
-    let lim = &loaded.spec.limits;
-    let mut report = Report::new(format!(
-        "hvvt report — {} {}",
-        loaded.design_id(),
-        loaded.spec.design.name
-    ));
+/// A plot that cannot be drawn.
+pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport, ExportError> {
+    let lim = &meta.limits;
+    let mut report = Report::new(format!("hvvt report — {} {}", meta.id, meta.name));
     let mut figures: Vec<Figure> = Vec::new();
     let failed: Vec<&LimitRow> = ev.rows.iter().filter(|r| !r.pass()).collect();
 
     // 1. Check table.
-    let (header, rows) = check::table_cells(&ev.rows);
+    let (header, rows) = checks::table_cells(&ev.rows);
     let row_class = ev
         .rows
         .iter()
@@ -74,9 +97,9 @@ pub fn run(
         blocks: vec![
             Block::Paragraph(format!(
                 "Spec {}; phases {:?}° at a cam-angle step of {}°. {}",
-                loaded.path.display(),
-                ev.settings.phases_deg,
-                ev.settings.options.step.to_degrees(),
+                meta.source,
+                ev.phases_deg,
+                ev.options.step.to_degrees(),
                 if failed.is_empty() {
                     format!("All {} limits hold.", ev.rows.len())
                 } else {
@@ -105,7 +128,7 @@ pub fn run(
     let (draw_phase, draw_theta) = ev.runs.get(mid).map_or((0.0, 0.0), |r| {
         (r.phase, r.summary.max_lift_at_deg.to_radians())
     });
-    let layout_svg = layout_drawing(&ev, draw_phase, draw_theta);
+    let layout_svg = layout_drawing(ev, draw_phase, draw_theta);
     figures.push(Figure {
         name: "layout".into(),
         svg: layout_svg.clone(),
@@ -202,7 +225,7 @@ pub fn run(
 
     // 4. Lift families.
     let mut blocks = Vec::new();
-    let fam = |title: &str, y: &str, f: &dyn Fn(&hvvt_kinematics::Run, usize) -> f64| {
+    let fam = |title: &str, y: &str, f: &dyn Fn(&Run, usize) -> f64| {
         let mut ch = Chart::new(title, "cam angle [deg]", y);
         for r in &ev.runs {
             ch.series.push(Series::line(
@@ -239,17 +262,18 @@ pub fn run(
     ));
     let mut lift = lift;
     lift.limits.push(LimitLine::horizontal(
-        format!("threshold {} mm", ev.settings.options.threshold),
-        ev.settings.options.threshold,
+        format!("threshold {} mm", ev.options.threshold),
+        ev.options.threshold,
     ));
     for (name, ch) in [("lift", &lift), ("velocity", &vel), ("acceleration", &acc)] {
         let f = plot(name, ch)?;
         blocks.push(Block::Svg(f.svg.clone()));
         figures.push(f);
     }
-    blocks.push(Block::Pre(crate::app::summary_table(
+    blocks.push(Block::Pre(summary_table(
         &ev.runs.iter().map(|r| r.summary).collect::<Vec<_>>(),
-        ev.settings.options.threshold,
+        ev.options.threshold,
+        Swept::Phase,
     )));
     report.sections.push(Section {
         heading: "Lift, velocity and acceleration families".into(),
@@ -260,9 +284,9 @@ pub fn run(
     let mut f13a = Chart::new(
         format!(
             "Maximum lift against duration at {} mm",
-            ev.settings.options.threshold
+            ev.options.threshold
         ),
-        format!("duration at {} mm [degCA]", ev.settings.options.threshold),
+        format!("duration at {} mm [degCA]", ev.options.threshold),
         "maximum valve lift [mm]",
     );
     f13a.series.push(Series::line(
@@ -393,66 +417,10 @@ pub fn run(
             "Clearance between the disks and the lever and rocker bodies is not checked: the spec gives no part outlines.".into(),
         )],
     });
-
-    let mut out = Outputs::new();
-    out.add(output, report.to_html());
-    if let Some(dir) = png {
-        for f in &figures {
-            out.add(dir.join(format!("{}.svg", f.name)), f.svg.clone());
-        }
-    }
-    commit(out)?;
-    println!("wrote {}", output.display());
-    if let Some(dir) = png {
-        write_pngs(dir, &figures)?;
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-/// Screenshots each figure's SVG (already written to `dir`) with headless Chromium.
-fn write_pngs(dir: &Path, figures: &[Figure]) -> Result<(), AppError> {
-    let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
-    if !Path::new(&chromium).exists() {
-        eprintln!(
-            "note: no PNGs: {chromium} not found (install Debian's chromium, or set CHROMIUM); the SVGs are in {}",
-            dir.display()
-        );
-        return Ok(());
-    }
-    let profile = tempfile::tempdir().map_err(|e| AppError(format!("temporary profile: {e}")))?;
-    let abs =
-        std::fs::canonicalize(dir).map_err(|e| AppError(format!("{}: {e}", dir.display())))?;
-    for f in figures {
-        let svg = abs.join(format!("{}.svg", f.name));
-        let png = abs.join(format!("{}.png", f.name));
-        let status = Command::new(&chromium)
-            .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--hide-scrollbars",
-                "--no-first-run",
-                "--disable-background-networking",
-            ])
-            .arg(format!("--user-data-dir={}", profile.path().display()))
-            .arg(format!("--window-size={},{}", f.width, f.height))
-            .arg(format!("--screenshot={}", png.display()))
-            .arg(format!("file://{}", svg.display()))
-            .output()
-            .map_err(|e| AppError(format!("{chromium}: {e}")))?;
-        if !status.status.success() || !png.exists() {
-            return Err(AppError(format!(
-                "{chromium} could not render {}: {}",
-                svg.display(),
-                String::from_utf8_lossy(&status.stderr)
-                    .lines()
-                    .last()
-                    .unwrap_or("")
-            )));
-        }
-    }
-    println!("wrote {} PNGs to {}", figures.len(), dir.display());
-    Ok(())
+    Ok(DesignReport {
+        html: report.to_html(),
+        figures,
+    })
 }
 
 /// An SVG in millimetres with y up: a `viewBox` around `pts` and a flipped group.
@@ -509,21 +477,8 @@ fn layout_drawing(ev: &Evaluation, phase: f64, theta: f64) -> String {
     let mech = &ev.mech;
     let l = &mech.layout;
     let d = &ev.design;
-    // Solve with continuation from the reference configuration up to θ.
-    let mut hint = mech.reference_hint();
-    let steps = (theta / 0.5f64.to_radians()).ceil().max(1.0) as usize;
-    let mut state = None;
-    for k in 0..=steps {
-        let t = theta * k as f64 / steps as f64;
-        match mech.solve(t, phase, &mut hint) {
-            Ok(s) => state = Some(s),
-            Err(_) => {
-                state = None;
-                break;
-            }
-        }
-    }
-    let disk = |p: &hvvt_synthesis::DiskProfile, center: Point, turn: f64| -> Vec<Point> {
+    let state = mech.solve_from_reference(theta, phase).ok();
+    let disk = |p: &DiskProfile, center: Point, turn: f64| -> Vec<Point> {
         let mut pts: Vec<_> = p.samples.iter().map(|s| s.psi).collect();
         pts.sort_by(f64::total_cmp);
         pts.iter()

@@ -1,0 +1,47 @@
+//! The binary's one error, its exit codes, and the writing of a command's output set.
+
+use crate::spec::SpecError;
+use hvvt_export::table::Outputs;
+use std::fmt;
+
+/// Exit code for bad input, an infeasible layout, a failed solve or an I/O failure.
+pub const EXIT_ERROR: u8 = 2;
+
+/// Exit code of `check` when a limit is exceeded.
+pub const EXIT_LIMIT: u8 = 1;
+
+/// An error of a command: one message, exit code 2.
+#[derive(Debug)]
+pub struct AppError(pub String);
+
+impl fmt::Display for AppError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl From<SpecError> for AppError {
+    fn from(e: SpecError) -> AppError {
+        AppError(e.message)
+    }
+}
+
+impl From<hvvt_kinematics::KinematicsError> for AppError {
+    fn from(e: hvvt_kinematics::KinematicsError) -> AppError {
+        AppError(e.to_string())
+    }
+}
+
+/// Writes an output set, all files or none; returns how many were written.
+///
+/// # Errors
+///
+/// The first file that cannot be written (nothing is written then).
+pub fn commit(out: Outputs) -> Result<usize, AppError> {
+    out.commit().map(|v| v.len()).map_err(|(p, e)| {
+        AppError(format!(
+            "{}: cannot write: {e} (nothing was written)",
+            p.display()
+        ))
+    })
+}
