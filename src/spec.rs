@@ -607,6 +607,8 @@ impl Loaded {
         }
     }
 
+    // About 100 lines on purpose: one statement per spec field in the order docs/spec.md
+    // lists them, so a field and its check are found together; split, the list would scatter.
     /// The synthesis input this spec describes.
     pub fn design_input(&self) -> Result<DesignInput, SpecError> {
         let s = &self.spec;
@@ -706,6 +708,8 @@ impl Loaded {
         })
     }
 
+    // About 100 lines on purpose: the rotating and the static eccentric each validate their
+    // own fields side by side, one statement per field.
     /// The kind-specific `[eccentric]` fields: the static eccentric (or `None`) and the base
     /// radius of a rotating one (NaN for a static one). Fields of the other kind are refused.
     fn eccentric_kind_fields(
@@ -877,6 +881,8 @@ impl Loaded {
             })
     }
 
+    // About 100 lines on purpose: one branch per segment kind, each validating its own fields
+    // where they are read.
     fn lift_curve(&self, name: &str, l: &LiftSpec, vmax: f64) -> Result<LiftCurve, SpecError> {
         match (&l.segments, &l.table) {
             (Some(_), Some(_)) => Err(self.error(

@@ -11,7 +11,7 @@
 //! and the base dwell before its rise is kept.
 
 use crate::error::AppError;
-use crate::spec::{Loaded, SegmentSpec};
+use crate::spec::{LiftSpec, Loaded, SegmentSpec};
 use hvvt_export::table::to_json;
 use hvvt_synthesis::law::{EndJerk, Law};
 use hvvt_synthesis::optimise::{
@@ -134,6 +134,215 @@ pub struct Settings {
     continuity_origin: Origin,
 }
 
+/// `--curve` over `optimise.curve` (default cam); a static eccentric has no curve to optimise.
+fn resolve_curve(loaded: &Loaded, flags: &Flags) -> Result<Curve, AppError> {
+    let o = &loaded.spec.optimise;
+
+    let curve_origin = Origin::new("--curve", flags.curve.as_deref(), "optimise.curve");
+    let curve_name = flags
+        .curve
+        .as_deref()
+        .or(o.curve.as_deref())
+        .unwrap_or("cam");
+    let curve = match curve_name.trim().to_ascii_lowercase().as_str() {
+        "cam" => Curve::Cam,
+        "eccentric" => Curve::Eccentric,
+        other => {
+            return Err(curve_origin.error(
+                loaded,
+                format!("unknown curve \"{other}\" (use \"cam\" or \"eccentric\")"),
+            ))
+        }
+    };
+    if curve == Curve::Eccentric && loaded.is_static() {
+        return Err(curve_origin.error(
+            loaded,
+            "a static eccentric (kind = \"static\") has no input curve to optimise",
+        ));
+    }
+    Ok(curve)
+}
+
+/// The chosen curve's lift segments, base radius and roller radius.
+fn curve_fields(spec: &crate::spec::Spec, curve: Curve) -> (Option<&LiftSpec>, Option<f64>, f64) {
+    match curve {
+        Curve::Cam => (
+            Some(&spec.cam.lift),
+            Some(spec.cam.base_radius),
+            spec.cam.roller_radius,
+        ),
+        Curve::Eccentric => (
+            spec.eccentric.lift.as_ref(),
+            spec.eccentric.base_radius,
+            spec.eccentric.roller_radius,
+        ),
+    }
+}
+
+/// The event (rise + plateau + fall, degrees) and the base dwell before it: `--event` over
+/// `optimise.event`, else the curve's own.
+fn resolve_event(
+    loaded: &Loaded,
+    flags: &Flags,
+    curve: Curve,
+) -> Result<(Origin, f64, f64), AppError> {
+    let spec = &loaded.spec;
+    let o = &spec.optimise;
+    let (lift_spec, _, _) = curve_fields(spec, curve);
+    let vmax = spec.valve.max_lift;
+    // Event: flag, [optimise], or the curve's own.
+    let mut event = Origin::new("--event", flags.event, "optimise.event");
+    let own = match lift_spec.and_then(|l| l.segments.as_deref()) {
+        Some(segs) => event_of(segs, vmax),
+        None => Err("the curve is a table, not segments".to_string()),
+    };
+    let (lead_deg, event_deg) = match flags.event.or(o.event) {
+        Some(e) => (own.as_ref().map_or(0.0, |x| x.0), e),
+        None => match &own {
+            Ok((lead, e)) => {
+                event.note = format!(
+                    "(default: {}.lift rise + plateau + fall = {e}°)",
+                    curve.name()
+                );
+                (*lead, *e)
+            }
+            Err(why) => {
+                return Err(event.error(
+                    loaded,
+                    format!(
+                        "missing, and {}.lift gives none: {why}; give --event or \
+                         optimise.event (rise + plateau + fall, degrees)",
+                        curve.name()
+                    ),
+                ))
+            }
+        },
+    };
+    if !(event_deg.is_finite() && event_deg > 0.0 && event_deg <= 360.0) {
+        return Err(event.error(loaded, format!("{event_deg}° must lie within (0°, 360°]")));
+    }
+    if lead_deg + event_deg > 360.0 + 1e-9 {
+        return Err(event.error(
+            loaded,
+            format!("{event_deg}° after the {lead_deg}° base dwell before the rise runs past 360°"),
+        ));
+    }
+    Ok((event, lead_deg, event_deg))
+}
+
+/// `optimise.continuity` and the acceleration family's knot intervals.
+fn resolve_family(
+    loaded: &Loaded,
+) -> Result<(Continuity, Origin, AccelerationFamily, Origin), AppError> {
+    let o = &loaded.spec.optimise;
+    let continuity_origin = Origin::new::<&str>("", None, "optimise.continuity");
+    let continuity = match o.continuity.as_deref().map(str::trim) {
+        None => Continuity::Acceleration,
+        Some(c) if c.eq_ignore_ascii_case("acceleration") => Continuity::Acceleration,
+        Some(c) if c.eq_ignore_ascii_case("jerk") => Continuity::Jerk,
+        Some(other) => {
+            return Err(continuity_origin.error(
+                loaded,
+                format!(
+                    "unknown continuity \"{other}\" (use \"acceleration\": zero end \
+                     acceleration, C2 joints; or \"jerk\": zero end jerk too, C3)"
+                ),
+            ))
+        }
+    };
+    let family_origin = Origin::new::<&str>("", None, "optimise.positive_intervals");
+    let mut family = AccelerationFamily::default();
+    for (field, given, slot) in [
+        (
+            "optimise.positive_intervals",
+            o.positive_intervals,
+            &mut family.positive_intervals,
+        ),
+        (
+            "optimise.negative_intervals",
+            o.negative_intervals,
+            &mut family.negative_intervals,
+        ),
+    ] {
+        if let Some(n) = given {
+            if !(2..=64).contains(&n) {
+                return Err(AppError::from(loaded.error(
+                    field,
+                    format!("{n} knot intervals: each lobe needs 2 to 64"),
+                )));
+            }
+            *slot = n;
+        }
+    }
+    family.ends = EndJerk::Zero;
+    Ok((continuity, continuity_origin, family, family_origin))
+}
+
+/// `--law` over `optimise.law` (default acceleration).
+fn resolve_law(
+    loaded: &Loaded,
+    flags: &Flags,
+    family: AccelerationFamily,
+) -> Result<(LawChoice, Origin), AppError> {
+    let o = &loaded.spec.optimise;
+    let law_origin = Origin::new("--law", flags.law.as_deref(), "optimise.law");
+    let law_name = flags
+        .law
+        .as_deref()
+        .or(o.law.as_deref())
+        .unwrap_or("acceleration");
+    let key = law_name.trim();
+    let law = if key.eq_ignore_ascii_case("acceleration") {
+        LawChoice::Acceleration(family)
+    } else if key.eq_ignore_ascii_case("best") {
+        LawChoice::Best
+    } else {
+        match Law::parse("optimise", None, key) {
+            Ok(l) => LawChoice::Named(l),
+            Err(_) => {
+                return Err(law_origin.error(
+                    loaded,
+                    format!(
+                        "unknown law \"{key}\" (use acceleration, best, {})",
+                        Law::ALL.map(|l| l.name()).join(", ")
+                    ),
+                ))
+            }
+        }
+    };
+    Ok((law, law_origin))
+}
+
+/// `optimise.min_pitch_radius`: the pitch-curvature bound of a radial roller follower.
+fn resolve_pitch(
+    loaded: &Loaded,
+    curve: Curve,
+) -> Result<(Option<PitchCurvature>, Origin), AppError> {
+    let o = &loaded.spec.optimise;
+    let (_, base_radius, roller_radius) = curve_fields(&loaded.spec, curve);
+    let pitch_origin = Origin::new::<&str>("", None, "optimise.min_pitch_radius");
+    let pitch = match o.min_pitch_radius {
+        None => None,
+        Some(r) => {
+            let Some(base) = base_radius else {
+                return Err(
+                    pitch_origin.error(loaded, format!("needs {}.base_radius", curve.name()))
+                );
+            };
+            if !(r.is_finite() && r > 0.0) {
+                return Err(
+                    pitch_origin.error(loaded, format!("must be a positive length in mm, not {r}"))
+                );
+            }
+            Some(PitchCurvature {
+                base_radius: base + roller_radius,
+                min_radius: r,
+            })
+        }
+    };
+    Ok((pitch, pitch_origin))
+}
+
 /// The event of a segment list: (base dwell before the rise, rise + plateau + fall), when the
 /// curve is one event (dwells, one rise to the maximum, plateaus, one fall to 0, dwells).
 fn event_of(segs: &[SegmentSpec], vmax: f64) -> Result<(f64, f64), String> {
@@ -192,170 +401,12 @@ impl Settings {
     /// A message naming the flag or the spec field (file:line:column).
     pub fn resolve(loaded: &Loaded, flags: &Flags) -> Result<Settings, AppError> {
         let spec = &loaded.spec;
-        let o = &spec.optimise;
-        // Curve.
-        let curve_origin = Origin::new("--curve", flags.curve.as_deref(), "optimise.curve");
-        let curve_name = flags
-            .curve
-            .as_deref()
-            .or(o.curve.as_deref())
-            .unwrap_or("cam");
-        let curve = match curve_name.trim().to_ascii_lowercase().as_str() {
-            "cam" => Curve::Cam,
-            "eccentric" => Curve::Eccentric,
-            other => {
-                return Err(curve_origin.error(
-                    loaded,
-                    format!("unknown curve \"{other}\" (use \"cam\" or \"eccentric\")"),
-                ))
-            }
-        };
-        if curve == Curve::Eccentric && loaded.is_static() {
-            return Err(curve_origin.error(
-                loaded,
-                "a static eccentric (kind = \"static\") has no input curve to optimise",
-            ));
-        }
-        let (lift_spec, base_radius, roller_radius) = match curve {
-            Curve::Cam => (
-                Some(&spec.cam.lift),
-                Some(spec.cam.base_radius),
-                spec.cam.roller_radius,
-            ),
-            Curve::Eccentric => (
-                spec.eccentric.lift.as_ref(),
-                spec.eccentric.base_radius,
-                spec.eccentric.roller_radius,
-            ),
-        };
-        let vmax = spec.valve.max_lift;
-        // Event: flag, [optimise], or the curve's own.
-        let mut event = Origin::new("--event", flags.event, "optimise.event");
-        let own = match lift_spec.and_then(|l| l.segments.as_deref()) {
-            Some(segs) => event_of(segs, vmax),
-            None => Err("the curve is a table, not segments".to_string()),
-        };
-        let (lead_deg, event_deg) = match flags.event.or(o.event) {
-            Some(e) => (own.as_ref().map_or(0.0, |x| x.0), e),
-            None => match &own {
-                Ok((lead, e)) => {
-                    event.note = format!(
-                        "(default: {}.lift rise + plateau + fall = {e}°)",
-                        curve.name()
-                    );
-                    (*lead, *e)
-                }
-                Err(why) => {
-                    return Err(event.error(
-                        loaded,
-                        format!(
-                            "missing, and {}.lift gives none: {why}; give --event or \
-                             optimise.event (rise + plateau + fall, degrees)",
-                            curve.name()
-                        ),
-                    ))
-                }
-            },
-        };
-        if !(event_deg.is_finite() && event_deg > 0.0 && event_deg <= 360.0) {
-            return Err(event.error(loaded, format!("{event_deg}° must lie within (0°, 360°]")));
-        }
-        if lead_deg + event_deg > 360.0 + 1e-9 {
-            return Err(event.error(
-                loaded,
-                format!(
-                    "{event_deg}° after the {lead_deg}° base dwell before the rise runs past 360°"
-                ),
-            ));
-        }
-        // Continuity and family.
-        let continuity_origin = Origin::new::<&str>("", None, "optimise.continuity");
-        let continuity = match o.continuity.as_deref().map(str::trim) {
-            None => Continuity::Acceleration,
-            Some(c) if c.eq_ignore_ascii_case("acceleration") => Continuity::Acceleration,
-            Some(c) if c.eq_ignore_ascii_case("jerk") => Continuity::Jerk,
-            Some(other) => {
-                return Err(continuity_origin.error(
-                    loaded,
-                    format!(
-                        "unknown continuity \"{other}\" (use \"acceleration\": zero end \
-                         acceleration, C2 joints; or \"jerk\": zero end jerk too, C3)"
-                    ),
-                ))
-            }
-        };
-        let family_origin = Origin::new::<&str>("", None, "optimise.positive_intervals");
-        let mut family = AccelerationFamily::default();
-        for (field, given, slot) in [
-            (
-                "optimise.positive_intervals",
-                o.positive_intervals,
-                &mut family.positive_intervals,
-            ),
-            (
-                "optimise.negative_intervals",
-                o.negative_intervals,
-                &mut family.negative_intervals,
-            ),
-        ] {
-            if let Some(n) = given {
-                if !(2..=64).contains(&n) {
-                    return Err(AppError::from(loaded.error(
-                        field,
-                        format!("{n} knot intervals: each lobe needs 2 to 64"),
-                    )));
-                }
-                *slot = n;
-            }
-        }
-        family.ends = EndJerk::Zero;
-        // Law.
-        let law_origin = Origin::new("--law", flags.law.as_deref(), "optimise.law");
-        let law_name = flags
-            .law
-            .as_deref()
-            .or(o.law.as_deref())
-            .unwrap_or("acceleration");
-        let key = law_name.trim();
-        let law = if key.eq_ignore_ascii_case("acceleration") {
-            LawChoice::Acceleration(family)
-        } else if key.eq_ignore_ascii_case("best") {
-            LawChoice::Best
-        } else {
-            match Law::parse("optimise", None, key) {
-                Ok(l) => LawChoice::Named(l),
-                Err(_) => {
-                    return Err(law_origin.error(
-                        loaded,
-                        format!(
-                            "unknown law \"{key}\" (use acceleration, best, {})",
-                            Law::ALL.map(|l| l.name()).join(", ")
-                        ),
-                    ))
-                }
-            }
-        };
-        // Limits.
+        let curve = resolve_curve(loaded, flags)?;
+        let (event, lead_deg, event_deg) = resolve_event(loaded, flags, curve)?;
+        let (continuity, continuity_origin, family, family_origin) = resolve_family(loaded)?;
+        let (law, law_origin) = resolve_law(loaded, flags, family)?;
+        let (pitch, pitch_origin) = resolve_pitch(loaded, curve)?;
         let lim = &spec.limits;
-        let pitch_origin = Origin::new::<&str>("", None, "optimise.min_pitch_radius");
-        let pitch = match o.min_pitch_radius {
-            None => None,
-            Some(r) => {
-                let Some(base) = base_radius else {
-                    return Err(
-                        pitch_origin.error(loaded, format!("needs {}.base_radius", curve.name()))
-                    );
-                };
-                if !(r.is_finite() && r > 0.0) {
-                    return Err(pitch_origin
-                        .error(loaded, format!("must be a positive length in mm, not {r}")));
-                }
-                Some(PitchCurvature {
-                    base_radius: base + roller_radius,
-                    min_radius: r,
-                })
-            }
-        };
         let limits = Limits {
             acc_max: lim.acc_max,
             acc_min: lim.acc_min,
@@ -369,14 +420,14 @@ impl Settings {
             max_iterations: MAX_ITERATIONS,
             ..SolveOptions::default()
         };
-        if let Some(t) = o.tolerance {
+        if let Some(t) = spec.optimise.tolerance {
             options.tolerance = t;
         }
         Ok(Settings {
             curve,
             law,
             budget: Budget {
-                lift_mm: vmax,
+                lift_mm: spec.valve.max_lift,
                 event_deg,
             },
             lead_deg,
@@ -667,53 +718,68 @@ pub fn run(spec: &std::path::Path, flags: &Flags) -> Result<ExitCode, AppError> 
     let s = Settings::resolve(loaded, flags)?;
     let (o, elapsed) = optimise(loaded, &s)?;
     let segs = paste_segments(&o, &s).map_err(|e| s.event.error(loaded, e))?;
-    let toml = segments_toml(&segs);
-    let curve = s.curve.name();
     if flags.json {
-        let bounds: Vec<_> = o
-            .bounds
-            .iter()
-            .map(|b| {
-                json!({
-                    "name": b.bound.name(),
-                    "value": b.value,
-                    "limit": b.limit,
-                    "unit": b.bound.unit(),
-                    "margin": b.margin,
-                    "relative_margin": b.relative_margin,
-                    "required_flank_deg": b.required_deg,
-                    "active": b.bound == o.active.bound,
-                })
-            })
-            .collect();
-        let v = json!({
-            "curve": curve,
-            "law": o.rise_law.name(),
-            "law_description": s.law_description(),
-            "continuity": match s.limits.continuity {
-                Continuity::Acceleration => "acceleration",
-                Continuity::Jerk => "jerk",
-            },
-            "lift_mm": o.lift_mm,
-            "event_deg": s.budget.event_deg,
-            "lead_deg": s.lead_deg,
-            "rise_deg": o.rise_deg,
-            "plateau_deg": o.plateau_deg,
-            "fall_deg": o.fall_deg,
-            "active": o.active.bound.name(),
-            "bounds": bounds,
-            "iterations": o.iterations,
-            "evaluations": o.evaluations,
-            "elapsed_s": elapsed.as_secs_f64(),
-            "segments": segs.iter().map(PasteSegment::json).collect::<Vec<_>>(),
-            "segments_toml": toml,
-        });
-        println!(
-            "{}",
-            to_json(&v).map_err(|e| AppError(format!("optimise JSON: {e}")))?
-        );
-        return Ok(ExitCode::SUCCESS);
+        println!("{}", json_output(&o, &s, &segs, elapsed)?);
+    } else {
+        print!("{}", text_output(&o, &s, &segs, elapsed));
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The result as JSON (`--json`).
+fn json_output(
+    o: &Optimum,
+    s: &Settings,
+    segs: &[PasteSegment],
+    elapsed: Duration,
+) -> Result<String, AppError> {
+    let toml = segments_toml(segs);
+    let curve = s.curve.name();
+    let bounds: Vec<_> = o
+        .bounds
+        .iter()
+        .map(|b| {
+            json!({
+                "name": b.bound.name(),
+                "value": b.value,
+                "limit": b.limit,
+                "unit": b.bound.unit(),
+                "margin": b.margin,
+                "relative_margin": b.relative_margin,
+                "required_flank_deg": b.required_deg,
+                "active": b.bound == o.active.bound,
+            })
+        })
+        .collect();
+    let v = json!({
+        "curve": curve,
+        "law": o.rise_law.name(),
+        "law_description": s.law_description(),
+        "continuity": match s.limits.continuity {
+            Continuity::Acceleration => "acceleration",
+            Continuity::Jerk => "jerk",
+        },
+        "lift_mm": o.lift_mm,
+        "event_deg": s.budget.event_deg,
+        "lead_deg": s.lead_deg,
+        "rise_deg": o.rise_deg,
+        "plateau_deg": o.plateau_deg,
+        "fall_deg": o.fall_deg,
+        "active": o.active.bound.name(),
+        "bounds": bounds,
+        "iterations": o.iterations,
+        "evaluations": o.evaluations,
+        "elapsed_s": elapsed.as_secs_f64(),
+        "segments": segs.iter().map(PasteSegment::json).collect::<Vec<_>>(),
+        "segments_toml": toml,
+    });
+    to_json(&v).map_err(|e| AppError(format!("optimise JSON: {e}")))
+}
+
+/// The result as the printed table, with the segments to paste.
+fn text_output(o: &Optimum, s: &Settings, segs: &[PasteSegment], elapsed: Duration) -> String {
+    let toml = segments_toml(segs);
+    let curve = s.curve.name();
     let mut out = format!(
         "{curve} input curve: {} over a {}° event (rise + plateau + fall), lift {} mm\n",
         s.law_description(),
@@ -757,8 +823,7 @@ pub fn run(spec: &std::path::Path, flags: &Flags) -> Result<ExitCode, AppError> 
     out += &format!(
         "# paste into [{curve}.lift] (flanks rounded up to 1e-6°, durations add to 360°):\n{toml}"
     );
-    print!("{out}");
-    Ok(ExitCode::SUCCESS)
+    out
 }
 
 #[cfg(test)]
