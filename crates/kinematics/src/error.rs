@@ -24,6 +24,13 @@ pub enum KinematicsError {
         /// Why.
         reason: String,
     },
+    /// A loads input (DESIGN §10) is out of range.
+    Loads {
+        /// The field, as a dotted path from the loads input, e.g. `loads.valve.valve_mass`.
+        field: String,
+        /// Why.
+        reason: String,
+    },
 }
 
 impl fmt::Display for KinematicsError {
@@ -34,6 +41,7 @@ impl fmt::Display for KinematicsError {
                 "{stage} solve failed at cam angle {cam_angle_deg:.3}°, phase {phase_deg:.3}°: {source}"
             ),
             KinematicsError::Option { field, reason } => write!(f, "{field}: {reason}"),
+            KinematicsError::Loads { field, reason } => write!(f, "{field}: {reason}"),
         }
     }
 }
@@ -42,7 +50,7 @@ impl std::error::Error for KinematicsError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             KinematicsError::Solve { source, .. } => Some(source),
-            KinematicsError::Option { .. } => None,
+            KinematicsError::Option { .. } | KinematicsError::Loads { .. } => None,
         }
     }
 }

@@ -12,6 +12,7 @@
 
 pub mod analysis;
 mod error;
+pub mod loads;
 mod run;
 
 pub use error::KinematicsError;
