@@ -273,33 +273,37 @@ impl<'a> Kinetostatics<'a> {
         self.rocker_inertia_pivot
     }
 
-    /// One load case: static loads scaled by `ks` (springs, gravity; 1 or 0) and inertia by
-    /// `ki` (ω² in (rad/s)², or 1 for the part per ω²). Lever spring forces (N, or N·m for a
-    /// torsion spring), scaled by `ks`, go to `springs` when given.
-    fn case(&self, m: &Motion, ks: f64, ki: f64, springs: Option<&mut [f64]>) -> Forces {
+    /// Load cases at one position, sharing the geometry and one factorisation: case `c` scales
+    /// the static loads (springs, gravity, preload) by `factors[c].0` and inertia by
+    /// `factors[c].1` (ω² in (rad/s)², or 1 for the part per ω²). Lever spring forces (N, or
+    /// N·m for a torsion spring) at full static scale go to `springs` when given.
+    fn cases<const N: usize>(
+        &self,
+        m: &Motion,
+        factors: [(f64, f64); N],
+        springs: Option<&mut [f64]>,
+    ) -> [Forces; N] {
         let l = &self.mech.layout;
         let inp = self.input;
-        let g = inp.gravity.unwrap_or(Vec2::ZERO) * ks;
+        let g = inp.gravity.unwrap_or(Vec2::ZERO);
         let u = l.valve_direction;
-        // 1. Valve along u: m_v·a = F_pad − F_s + m_v·(g·u).
-        let valve_spring = ks * inp.valve.spring.force(m.lift);
-        let pad =
-            valve_spring - self.valve_mass * g.dot(u) + ki * self.valve_mass * m.lift_d2 * MILLI;
-        // 2. Rocker, moments about A: (Q−A)×(−F_pad u) + (P3−A)×(N3 n3) + (c_r−A)×m_r g = I_A α̈.
+        // Geometry and the loads at unit scale; each case combines them linearly.
+        let spring_force = inp.valve.spring.force(m.lift);
+        let valve_weight_u = self.valve_mass * g.dot(u);
+        let valve_inertia = self.valve_mass * m.lift_d2 * MILLI;
         let a = l.rocker.pivot;
         let q = m.state.contact.rot.apply(l.rocker.pad_center - a);
         let (rc, _, _) = m.rocker_point(l, inp.rocker.centroid);
-        let rocker = (ki * self.rocker_inertia_pivot * m.rocker_angle_d2 * MILLI
-            + q.cross(u) * pad
-            - (rc - a).cross(g * inp.rocker.mass))
-            / (m.p3 - a).cross(m.n3);
-        // 3. Lever: forces and moments about P1 of everything but N1, N_G (both at P1), N2.
+        let rocker_arm = (m.p3 - a).cross(m.n3);
+        let rocker_gravity = (rc - a).cross(g * inp.rocker.mass);
+        let rocker_inertia = self.rocker_inertia_pivot * m.rocker_angle_d2 * MILLI;
         let p1 = m.state.p1;
-        let on_lever = m.n3 * (-rocker);
+        let p2 = m.state.p2;
         let lever = &inp.lever;
         let (cg, _, acg) = m.lever_point(lever.centroid);
-        let mut f_ext = on_lever + g * lever.mass;
-        let mut m_ext = (m.p3 - p1).cross(on_lever) + (cg - p1).cross(g * lever.mass);
+        // Static loads on the lever other than N3: springs and weight (force, moment about P1).
+        let mut f_static = g * lever.mass;
+        let mut m_static = (cg - p1).cross(g * lever.mass);
         let mut springs = springs;
         for (k, s) in inp.lever_springs.iter().enumerate() {
             let value = match *s {
@@ -312,15 +316,15 @@ impl<'a> Kinetostatics<'a> {
                     let (x, _, _) = m.lever_point(lever_point);
                     let d = x - head_point;
                     let len = d.length();
-                    let f = ks * (preload + rate * (self.lever_spring_lengths[k] - len));
+                    let f = preload + rate * (self.lever_spring_lengths[k] - len);
                     let fv = d * (f / len);
-                    f_ext += fv;
-                    m_ext += (x - p1).cross(fv);
+                    f_static += fv;
+                    m_static += (x - p1).cross(fv);
                     f
                 }
                 LeverSpring::Torsion { preload, rate } => {
-                    let t = ks * (preload - rate * m.lever_angle);
-                    m_ext += t / MILLI;
+                    let t = preload - rate * m.lever_angle;
+                    m_static += t / MILLI;
                     t
                 }
             };
@@ -328,10 +332,11 @@ impl<'a> Kinetostatics<'a> {
                 out[k] = value;
             }
         }
-        let inertia_f = acg * (ki * lever.mass * MILLI);
-        let inertia_m = ki * lever.inertia * m.lever_angle_d2 * MILLI + (cg - p1).cross(inertia_f);
-        let p2 = m.state.p2;
+        let f_inertia = acg * (lever.mass * MILLI);
+        let m_inertia = lever.inertia * m.lever_angle_d2 * MILLI + (cg - p1).cross(f_inertia);
         let gdir = (l.guide.center - p1) * (1.0 / l.guide.radius);
+        let m3 = (m.p3 - p1).cross(m.n3);
+        // Unknowns N1, N_G (both at P1) and N2: force balance in x, y and moments about P1.
         let mat = Matrix3::new(
             m.n1.x,
             gdir.x,
@@ -343,44 +348,56 @@ impl<'a> Kinetostatics<'a> {
             0.0,
             (p2 - p1).cross(m.n2),
         );
-        let rhs = Vector3::new(
-            inertia_f.x - f_ext.x,
-            inertia_f.y - f_ext.y,
-            inertia_m - m_ext,
-        );
-        let x = mat
-            .lu()
-            .solve(&rhs)
-            .unwrap_or(Vector3::from_element(f64::NAN));
-        let (n1, ng, n2) = (x[0], x[1], x[2]);
+        let inv = mat.try_inverse().unwrap_or(Matrix3::from_element(f64::NAN));
         let s_c = l.cam.sense.sign();
         let s_e = l.eccentric.sense.sign();
-        Forces {
-            pad,
-            valve_spring,
-            cam: n1,
-            eccentric: n2,
-            rocker,
-            guide: ng,
-            cam_torque: s_c * n1 * (p1 - l.cam.center).cross(m.n1) * MILLI,
-            eccentric_torque: s_e * n2 * (p2 - l.eccentric.center).cross(m.n2) * MILLI,
-        }
+        let arm1 = s_c * (p1 - l.cam.center).cross(m.n1) * MILLI;
+        let arm2 = s_e * (p2 - l.eccentric.center).cross(m.n2) * MILLI;
+        factors.map(|(ks, ki)| {
+            // 1. Valve along u: m_v·a = F_pad − F_s + m_v·(g·u).
+            let valve_spring = ks * spring_force;
+            let pad = valve_spring - ks * valve_weight_u + ki * valve_inertia;
+            // 2. Rocker about A: (Q−A)×(−F_pad u) + (P3−A)×(N3 n3) + (c−A)×m g = I_A α̈.
+            let rocker =
+                (ki * rocker_inertia + q.cross(u) * pad - ks * rocker_gravity) / rocker_arm;
+            // 3. Lever: the rocker roller pushes it with −N3 n3 through P3.
+            let f_ext = f_static * ks - m.n3 * rocker;
+            let m_ext = ks * m_static - m3 * rocker;
+            let rhs = Vector3::new(
+                ki * f_inertia.x - f_ext.x,
+                ki * f_inertia.y - f_ext.y,
+                ki * m_inertia - m_ext,
+            );
+            let x = inv * rhs;
+            Forces {
+                pad,
+                valve_spring,
+                cam: x[0],
+                eccentric: x[2],
+                rocker,
+                guide: x[1],
+                cam_torque: arm1 * x[0],
+                eccentric_torque: arm2 * x[2],
+            }
+        })
     }
 
     /// The forces at one position, split into the static part and the part per ω²; the lever
     /// spring forces (static: N, or N·m for a torsion spring) go to `springs` (one per spring)
     /// when given.
     pub fn split(&self, m: &Motion, springs: Option<&mut [f64]>) -> SplitForces {
+        let [static_part, inertial] = self.cases(m, [(1.0, 0.0), (0.0, 1.0)], springs);
         SplitForces {
-            static_part: self.case(m, 1.0, 0.0, springs),
-            inertial: self.case(m, 0.0, 1.0, None),
+            static_part,
+            inertial,
         }
     }
 
     /// The forces at one position and cam speed `omega` (rad/s), solved directly with the
     /// accelerations at that speed (not through the split).
     pub fn forces_at(&self, m: &Motion, omega: f64) -> Forces {
-        self.case(m, 1.0, omega * omega, None)
+        let [f] = self.cases(m, [(1.0, omega * omega)], None);
+        f
     }
 
     /// Hertz factors at one position: `1/R* = 1/r_roller + κ_contour`.
