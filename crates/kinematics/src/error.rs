@@ -31,6 +31,13 @@ pub enum KinematicsError {
         /// Why.
         reason: String,
     },
+    /// A loads input (DESIGN §10) is out of range.
+    Loads {
+        /// The field, as a dotted path from the loads input, e.g. `loads.valve.valve_mass`.
+        field: String,
+        /// Why.
+        reason: String,
+    },
 }
 
 impl fmt::Display for KinematicsError {
@@ -42,6 +49,7 @@ impl fmt::Display for KinematicsError {
             ),
             KinematicsError::Geometry { what, source } => write!(f, "{what}: {source}"),
             KinematicsError::Option { field, reason } => write!(f, "{field}: {reason}"),
+            KinematicsError::Loads { field, reason } => write!(f, "{field}: {reason}"),
         }
     }
 }
@@ -52,7 +60,7 @@ impl std::error::Error for KinematicsError {
             KinematicsError::Solve { source, .. } | KinematicsError::Geometry { source, .. } => {
                 Some(source)
             }
-            KinematicsError::Option { .. } => None,
+            KinematicsError::Option { .. } | KinematicsError::Loads { .. } => None,
         }
     }
 }

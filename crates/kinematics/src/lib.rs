@@ -14,6 +14,7 @@ pub mod analysis;
 mod error;
 pub mod family;
 pub mod limits;
+pub mod loads;
 mod run;
 
 pub use error::KinematicsError;
