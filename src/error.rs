@@ -20,6 +20,8 @@ impl fmt::Display for AppError {
     }
 }
 
+impl std::error::Error for AppError {}
+
 impl From<SpecError> for AppError {
     fn from(e: SpecError) -> AppError {
         AppError(e.message)

@@ -29,6 +29,8 @@ impl std::fmt::Display for SpecError {
     }
 }
 
+impl std::error::Error for SpecError {}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 /// The whole spec as written.
