@@ -3,7 +3,12 @@
 //! Two flavours:
 //! - **R12** (`AC1009`, the default): HEADER, TABLES (LTYPE, LAYER, STYLE), an empty BLOCKS
 //!   section, ENTITIES with LINE, ARC, CIRCLE and TEXT; no handles and no group-100 subclass
-//!   markers, as R12 has neither.
+//!   markers, as R12 has neither. The header states millimetres all the same:
+//!   `$MEASUREMENT = 1` (metric), which Inkscape's DXF import reads when it scales "from file"
+//!   (without it, it takes inches and draws everything 25.4 times too large), and
+//!   `$INSUNITS = 4` (mm), which FreeCAD's and LibreCAD's importers read whatever the version
+//!   (measured: FreeCAD 0.20 scales an R12 file with `$INSUNITS = 1` by 25.4). Both variables
+//!   postdate R12; the strict ezdxf gate and R12 readers that do not know them skip them.
 //! - **R2000** (`AC1015`) on request: handles on every object, owner handles (330), subclass
 //!   markers (100), the block records and blocks of model and paper space, the layouts they
 //!   point to in OBJECTS, and `$INSUNITS = 4` (mm), `$MEASUREMENT = 1` (metric). Paths may be
@@ -34,7 +39,7 @@ pub enum DxfVersion {
     /// AutoCAD R12 (`AC1009`): LINE, ARC, CIRCLE and TEXT; the default, read best by shops.
     #[default]
     R12,
-    /// AutoCAD 2000 (`AC1015`) with millimetre units declared.
+    /// AutoCAD 2000 (`AC1015`): handles, subclass markers and optional LWPOLYLINEs.
     R2000,
 }
 
@@ -44,7 +49,8 @@ pub struct DxfOptions {
     /// The version.
     pub version: DxfVersion,
     /// Write each [`Entity::Path`] as one LWPOLYLINE with bulges (R2000 only; ignored for R12,
-    /// which always writes LINEs and ARCs).
+    /// which always writes LINEs and ARCs). The file then carries [`POLYLINE_WARNING`] as a
+    /// note; [`POLYLINES_HELP`] is the text for the option that sets this.
     pub polylines: bool,
 }
 
@@ -157,8 +163,10 @@ impl Drawing {
         self.entities.iter().filter(move |e| e.layer() == layer)
     }
 
-    /// Bounds of all geometry (text counted by its insertion point and an estimated width);
-    /// `None` for an empty drawing.
+    /// Bounds of all geometry, text by its box ([`text_box`]: height × characters ×
+    /// [`TEXT_WIDTH_FACTOR`], descenders included); `None` for an empty drawing. Written as
+    /// `$EXTMIN`/`$EXTMAX`, which readers such as LibreOffice Draw use as the page, so the box
+    /// must hold everything that is drawn.
     pub fn bounds(&self) -> Option<Bounds> {
         let mut pts: Vec<Point> = Vec::new();
         for e in &self.entities {
@@ -176,9 +184,9 @@ impl Drawing {
                 Entity::Text {
                     at, height, text, ..
                 } => {
-                    pts.push(*at);
-                    let w = 0.8 * height * text.chars().count() as f64;
-                    pts.push(Point::new(at.x + w, at.y + height));
+                    let (lo, hi) = text_box(*at, *height, text);
+                    pts.push(lo);
+                    pts.push(hi);
                 }
             }
         }
@@ -251,10 +259,60 @@ impl Drawing {
     }
 
     /// The drawing as DXF text with the given options.
+    ///
+    /// With [`DxfOptions::polylines`] (R2000) and at least one path, the lines of
+    /// [`POLYLINE_WARNING`] are added as TEXT below everything else, on layer `NOTES` when the
+    /// drawing declares it (else on layer `0`), at the height of the drawing's tallest text.
     pub fn to_dxf_with(&self, opts: DxfOptions) -> String {
+        let r2000 = opts.version == DxfVersion::R2000;
+        let polylines = opts.polylines && r2000;
+        if polylines
+            && self
+                .entities
+                .iter()
+                .any(|e| matches!(e, Entity::Path { .. }))
+        {
+            let mut warned = self.clone();
+            warned.add_polyline_warning();
+            warned.dxf_text(r2000, true)
+        } else {
+            self.dxf_text(r2000, polylines)
+        }
+    }
+
+    /// Adds [`POLYLINE_WARNING`] below the drawing (see [`Drawing::to_dxf_with`]).
+    fn add_polyline_warning(&mut self) {
+        let layer = if self.layers.iter().any(|l| l.name == "NOTES") {
+            "NOTES"
+        } else {
+            "0"
+        };
+        let h = self
+            .entities
+            .iter()
+            .filter_map(|e| match e {
+                Entity::Text { height, .. } => Some(*height),
+                _ => None,
+            })
+            .fold(f64::NAN, f64::max);
+        let h = if h.is_finite() { h } else { 2.5 };
+        let (lo, _) = self
+            .bounds()
+            .unwrap_or((Point::ORIGIN, Point::new(1.0, 1.0)));
+        for (i, line) in POLYLINE_WARNING.iter().enumerate() {
+            self.push(Entity::Text {
+                layer: layer.to_string(),
+                at: Point::new(lo.x, lo.y - (TEXT_ASCENT_FACTOR + 1.0 + 1.6 * i as f64) * h),
+                height: h,
+                text: (*line).to_string(),
+            });
+        }
+    }
+
+    fn dxf_text(&self, r2000: bool, polylines: bool) -> String {
         let mut w = Writer {
             out: String::new(),
-            r2000: opts.version == DxfVersion::R2000,
+            r2000,
             next: FIRST_ENTITY_HANDLE,
         };
         // Entities first (into a separate buffer) so that $HANDSEED is known for the header.
@@ -264,7 +322,7 @@ impl Drawing {
             next: FIRST_ENTITY_HANDLE,
         };
         for e in &self.entities {
-            ents.entity(e, opts.polylines && w.r2000);
+            ents.entity(e, polylines);
         }
         w.next = ents.next;
         let bounds = self
@@ -296,6 +354,46 @@ impl Drawing {
         std::fs::write(path, text).map_err(|e| ExportError::Io(path.display().to_string(), e))
     }
 }
+
+/// Advance per character of a TEXT entity as a multiple of its height: an upper bound over the
+/// fonts readers put in for the STANDARD style's `txt` (LibreCAD's stroke font measured 0.75
+/// on the demo's notes; Arial capitals and digits average about 0.9 of the cap height, with
+/// `M`/`W` near 1.2), so a box of `height × characters × 1.0` holds a line in any of them.
+pub const TEXT_WIDTH_FACTOR: f64 = 1.0;
+
+/// Depth of descenders (`g`, `p`, `y`, `(`, `,`) below the baseline, as a multiple of the text
+/// height (Arial's reach 0.21 em, 0.29 of the cap height; rounded up).
+pub const TEXT_DESCENT_FACTOR: f64 = 0.35;
+
+/// Height of the tallest glyphs above the baseline (brackets, `|`, accents), as a multiple of
+/// the text height (which DXF gives as the cap height).
+pub const TEXT_ASCENT_FACTOR: f64 = 1.1;
+
+/// The box `(min, max)` a left-aligned, unrotated TEXT of `height` mm at the baseline point
+/// `at` covers: `height × characters × TEXT_WIDTH_FACTOR` wide, from `TEXT_DESCENT_FACTOR ×
+/// height` below the baseline to `TEXT_ASCENT_FACTOR × height` above it.
+pub fn text_box(at: Point, height: f64, text: &str) -> Bounds {
+    let w = TEXT_WIDTH_FACTOR * height * text.chars().count() as f64;
+    (
+        Point::new(at.x, at.y - TEXT_DESCENT_FACTOR * height),
+        Point::new(at.x + w, at.y + TEXT_ASCENT_FACTOR * height),
+    )
+}
+
+/// The note [`Drawing::to_dxf_with`] adds to a file whose paths are LWPOLYLINEs
+/// ([`DxfOptions::polylines`]), one line per TEXT: some readers ignore the bulges and cut
+/// chords instead of arcs.
+pub const POLYLINE_WARNING: [&str; 3] = [
+    "WARNING: CONTOURS ARE LWPOLYLINES WITH BULGE ARCS. OPENSCAD AND LIBREOFFICE DRAW",
+    "IGNORE BULGES (STRAIGHT CHORDS), DXF2GCODE MISAPPLIES THEM: CHECK THE IMPORT, OR",
+    "USE THE R12 FILE (--format r12, LINE/ARC/CIRCLE ONLY) FOR THOSE READERS.",
+];
+
+/// The help text of the CLI option that sets [`DxfOptions::polylines`].
+pub const POLYLINES_HELP: &str =
+    "R2000 only: write each contour as one LWPOLYLINE with bulge arcs. \
+Some readers drop bulges and draw straight chords (OpenSCAD, LibreOffice Draw) or misapply them \
+(dxf2gcode); the default LINE/ARC output reads everywhere. The file carries a warning note.";
 
 fn seg_ok(s: &Segment) -> bool {
     match *s {
@@ -438,11 +536,12 @@ impl Writer {
             self.pair(9, "$HANDSEED");
             let seed = self.next;
             self.handle(5, seed);
-            self.pair(9, "$INSUNITS");
-            self.int(70, 4);
-            self.pair(9, "$MEASUREMENT");
-            self.int(70, 1);
         }
+        // Millimetres, in R12 too (see the module documentation for which reader reads which).
+        self.pair(9, "$INSUNITS");
+        self.int(70, 4);
+        self.pair(9, "$MEASUREMENT");
+        self.int(70, 1);
         self.pair(0, "ENDSEC");
     }
 
@@ -533,8 +632,16 @@ impl Writer {
                 H_LAYER_TABLE,
                 "AcDbLayerTableRecord",
             );
-            self.pair(2, name);
-            self.int(70, 0);
+            // R12 records start with their name, except here: FreeCAD 0.20's importer skips the
+            // pair after `0 LAYER` (in R2000 the handle) and then finds no name ("Failed to read
+            // layer"). Group order within a record is free; the flags first keep every reader.
+            if r2000 {
+                self.pair(2, name);
+                self.int(70, 0);
+            } else {
+                self.int(70, 0);
+                self.pair(2, name);
+            }
             self.int(62, i64::from(*color));
             self.pair(6, cont);
             if r2000 {
@@ -904,6 +1011,19 @@ pub(crate) mod read {
         out
     }
 
+    /// The header's point variables (`$EXTMIN`, …) as `(x, y)`.
+    pub fn header_points(text: &str) -> std::collections::HashMap<String, (f64, f64)> {
+        let p = pairs(text);
+        let mut out = std::collections::HashMap::new();
+        for i in 0..p.len().saturating_sub(4) {
+            if p[i].0 == 9 && p[i + 1].0 == 10 && p[i + 2].0 == 20 {
+                let f = |k: usize| p[k].1.trim().parse::<f64>().unwrap_or(f64::NAN);
+                out.insert(p[i].1.clone(), (f(i + 1), f(i + 2)));
+            }
+        }
+        out
+    }
+
     /// The entities of the ENTITIES section.
     pub fn entities(text: &str) -> Vec<Ent> {
         let p = pairs(text);
@@ -1049,6 +1169,106 @@ mod tests {
         let ents = read::entities(&d.to_dxf(DxfVersion::R12));
         assert_eq!(ents[0].f(50), 0.0);
         assert_eq!(ents[0].f(51), 90.0);
+    }
+
+    #[test]
+    fn every_version_states_millimetres() {
+        for version in [DxfVersion::R12, DxfVersion::R2000] {
+            let h = read::header(&sample().to_dxf(version));
+            assert!(h.contains(&("$INSUNITS".into(), "4".into())), "{version:?}");
+            assert!(
+                h.contains(&("$MEASUREMENT".into(), "1".into())),
+                "{version:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn r12_layer_records_put_the_flags_before_the_name() {
+        // FreeCAD 0.20 skips the pair after `0 LAYER`: it must not be the name.
+        let p = read::pairs(&sample().to_dxf(DxfVersion::R12));
+        let records: Vec<usize> = (0..p.len())
+            .filter(|&i| p[i] == (0, "LAYER".to_string()))
+            .collect();
+        assert_eq!(records.len(), 3, "0, CUT, NOTES");
+        for i in records {
+            assert_eq!(p[i + 1].0, 70);
+            assert_eq!(p[i + 2].0, 2);
+        }
+        let names: Vec<&str> = p
+            .windows(3)
+            .filter(|w| w[0] == (0, "LAYER".to_string()))
+            .map(|w| w[2].1.as_str())
+            .collect();
+        assert_eq!(names, ["0", "CUT", "NOTES"]);
+    }
+
+    #[test]
+    fn polylines_carry_the_bulge_warning() {
+        let texts = |t: &str| -> Vec<(String, String)> {
+            read::entities(t)
+                .into_iter()
+                .filter(|e| e.kind == "TEXT")
+                .map(|e| (e.layer().to_string(), e.get(1).unwrap_or("").to_string()))
+                .collect()
+        };
+        let poly = DxfOptions {
+            version: DxfVersion::R2000,
+            polylines: true,
+        };
+        let t = texts(&sample().to_dxf_with(poly));
+        for line in POLYLINE_WARNING {
+            assert!(
+                t.contains(&("NOTES".to_string(), line.to_string())),
+                "{t:?}"
+            );
+        }
+        assert!(t.iter().any(|(_, s)| s.contains("OPENSCAD")));
+        // Not in LINE/ARC output, nor in a drawing without paths.
+        for version in [DxfVersion::R12, DxfVersion::R2000] {
+            let t = texts(&sample().to_dxf(version));
+            assert!(!t.iter().any(|(_, s)| s.contains("BULGE")), "{version:?}");
+        }
+        let mut no_paths = sample();
+        no_paths
+            .entities
+            .retain(|e| !matches!(e, Entity::Path { .. }));
+        assert!(!texts(&no_paths.to_dxf_with(poly))
+            .iter()
+            .any(|(_, s)| s.contains("BULGE")));
+        // The warning lies below everything else and inside the extents.
+        let text = sample().to_dxf_with(poly);
+        let ext = read::header_points(&text);
+        let ents = read::entities(&text);
+        let warn_y: Vec<f64> = ents
+            .iter()
+            .filter(|e| e.kind == "TEXT" && e.get(1).is_some_and(|s| s.starts_with("WARNING")))
+            .map(|e| e.f(20))
+            .collect();
+        assert!(warn_y[0] < -5.0 - 2.5, "{warn_y:?}");
+        let last = ents
+            .iter()
+            .filter(|e| e.kind == "TEXT")
+            .map(|e| e.f(20))
+            .fold(f64::INFINITY, f64::min);
+        assert!(ext["$EXTMIN"].1 <= last - TEXT_DESCENT_FACTOR * 2.5 + 1e-12);
+        assert!(POLYLINES_HELP.contains("OpenSCAD") && POLYLINES_HELP.contains("LibreOffice"));
+    }
+
+    #[test]
+    fn text_boxes() {
+        let (lo, hi) = text_box(Point::new(1.0, 2.0), 2.0, "ABCD");
+        assert_eq!(lo, Point::new(1.0, 2.0 - 0.7));
+        assert_eq!(hi, Point::new(1.0 + 8.0, 2.0 + 2.2));
+        let mut d = Drawing::new();
+        d.push(Entity::Text {
+            layer: "0".into(),
+            at: Point::ORIGIN,
+            height: 2.5,
+            text: "gjpqy".into(),
+        });
+        let (lo, hi) = d.bounds().expect("bounds");
+        assert_eq!((lo.y, hi.x), (-0.875, 12.5));
     }
 
     #[test]

@@ -28,7 +28,10 @@ pub enum ExportError {
         /// Required wall thickness, mm.
         min_wall: f64,
     },
-    /// No DIN 6885 keyway is tabulated for the bore diameter (and none was given).
+    /// No DIN 6885-1 keyway is tabulated for the bore diameter (and no explicit keyway was
+    /// given). The message names what to give instead: an explicit width and hub depth
+    /// (`Keyway::Explicit`, spec fields `keyway_width`/`keyway_depth`) or no keyway
+    /// (`Keyway::None`, `keyway = "none"`).
     KeywayNotInTable {
         /// Bore diameter, mm.
         bore_diameter: f64,
@@ -67,8 +70,10 @@ impl fmt::Display for ExportError {
             ),
             ExportError::KeywayNotInTable { bore_diameter } => write!(
                 f,
-                "no DIN 6885 hub keyway tabulated for a bore of {bore_diameter:.3} mm \
-                 (table: >12-17, >17-22, >22-30 mm); give the keyway width and depth explicitly"
+                "no DIN 6885-1 hub keyway tabulated for a bore of {} mm (the table covers shafts \
+                 over 6 up to 500 mm); give the keyway explicitly as keyway_width and \
+                 keyway_depth (hub depth t2), mm, or keyway = \"none\" for a plain bore",
+                crate::plot::label_number(*bore_diameter)
             ),
             ExportError::InvalidArgument(m) => write!(f, "invalid argument: {m}"),
             ExportError::InvalidDrawing(m) => write!(f, "invalid drawing: {m}"),

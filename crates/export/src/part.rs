@@ -16,9 +16,10 @@
 //! - `NOTES` — TEXT: part, design id, units, fit tolerance, sense of rotation, keyway, timing.
 
 use crate::dxf::{Drawing, Entity};
+use crate::plot::label_number;
 use crate::ExportError;
 use hvvt_geometry::arcfit::{ArcPath, Segment};
-use hvvt_geometry::{wrap_angle, Point, Vec2};
+use hvvt_geometry::{Point, Vec2};
 
 /// Layer of the cam disc's outer contour.
 pub const LAYER_CONTOUR: &str = "CONTOUR";
@@ -69,30 +70,35 @@ pub struct PartNotes {
 /// The hub keyway of a cam disc.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Keyway {
-    /// DIN 6885 hub keyway from the standard's table by bore diameter (see
-    /// [`din6885_hub_keyway`]).
+    /// DIN 6885-1 hub keyway from the standard's table by bore diameter (see
+    /// [`din6885_hub_keyway`] and [`DIN6885_1`]).
     Din6885,
-    /// A keyway of the given width and hub depth, mm (overrides the table).
-    Custom {
-        /// Width, mm.
+    /// A keyway of the given width and hub depth (for a bore the table does not cover, or a
+    /// key that is not DIN 6885-1).
+    Explicit {
+        /// Keyway width `b`, mm.
         width_mm: f64,
         /// Hub depth `t2`, mm: the keyway bottom lies `bore/2 + t2` from the axis.
         depth_mm: f64,
     },
+    /// No keyway: a plain bore (the disc is located some other way; the datum line on
+    /// `REFERENCE` stays the angular datum).
+    None,
 }
 
 impl Keyway {
-    /// Width and hub depth, mm, for a bore of `bore_diameter_mm`.
+    /// Width and hub depth, mm, for a bore of `bore_diameter_mm`; `None` for [`Keyway::None`].
     ///
     /// # Errors
     ///
     /// [`ExportError::KeywayNotInTable`] for [`Keyway::Din6885`] outside the table;
-    /// [`ExportError::InvalidArgument`] for custom dimensions that are not positive, or a keyway
-    /// at least as wide as the bore.
-    pub fn dimensions(&self, bore_diameter_mm: f64) -> Result<(f64, f64), ExportError> {
+    /// [`ExportError::InvalidArgument`] for explicit dimensions that are not positive, or a
+    /// keyway at least as wide as the bore.
+    pub fn dimensions(&self, bore_diameter_mm: f64) -> Result<Option<(f64, f64)>, ExportError> {
         let (w, t2) = match *self {
+            Keyway::None => return Ok(None),
             Keyway::Din6885 => din6885_hub_keyway(bore_diameter_mm)?,
-            Keyway::Custom { width_mm, depth_mm } => (width_mm, depth_mm),
+            Keyway::Explicit { width_mm, depth_mm } => (width_mm, depth_mm),
         };
         if !(w > 0.0 && t2 > 0.0 && w.is_finite() && t2.is_finite()) {
             return Err(ExportError::InvalidArgument(format!(
@@ -104,26 +110,92 @@ impl Keyway {
                 "keyway width {w} mm is not smaller than the bore {bore_diameter_mm} mm"
             )));
         }
-        Ok((w, t2))
+        Ok(Some((w, t2)))
     }
 }
 
-/// DIN 6885 sheet 1 hub keyway `(width b, hub depth t2)`, mm, for a shaft of `d` mm: over 12 up
-/// to 17 mm 5 × 2.3; over 17 up to 22 mm 6 × 2.8; over 22 up to 30 mm 8 × 3.3 (DESIGN §9).
+/// One row of the DIN 6885-1 table (parallel keys, deep pattern; DIN 6885 Blatt 1, August
+/// 1968): the key and its grooves for shafts of diameter `over_mm < d ≤ up_to_mm`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Din6885Row {
+    /// The range starts above this shaft diameter ("über"), mm (exclusive).
+    pub over_mm: f64,
+    /// The range ends at this shaft diameter ("bis"), mm (inclusive).
+    pub up_to_mm: f64,
+    /// Key and keyway width `b`, mm.
+    pub width_mm: f64,
+    /// Key height `h`, mm.
+    pub height_mm: f64,
+    /// Shaft keyway depth `t1`, mm.
+    pub shaft_depth_mm: f64,
+    /// Hub keyway depth `t2` (with back clearance, "bei Rückenspiel"), mm: the keyway bottom
+    /// lies `d/2 + t2` from the axis.
+    pub hub_depth_mm: f64,
+}
+
+const fn row(over: f64, up_to: f64, b: f64, h: f64, t1: f64, t2: f64) -> Din6885Row {
+    Din6885Row {
+        over_mm: over,
+        up_to_mm: up_to,
+        width_mm: b,
+        height_mm: h,
+        shaft_depth_mm: t1,
+        hub_depth_mm: t2,
+    }
+}
+
+/// DIN 6885-1:1968-08 "Mitnehmerverbindungen ohne Anzug; Passfedern, Nuten, hohe Form", the
+/// whole table of shaft diameters (over 6 up to 500 mm): width `b`, height `h`, shaft depth
+/// `t1` and hub depth `t2` with back clearance, all mm. Each range is "über … bis …": the lower
+/// bound exclusive, the upper inclusive, so a 17 mm shaft takes 5 × 2.3 and a 22 mm shaft
+/// 6 × 2.8 (DESIGN §9). The table starts above 6 mm: a 6 mm shaft is not covered.
+pub const DIN6885_1: [Din6885Row; 26] = [
+    row(6.0, 8.0, 2.0, 2.0, 1.2, 1.0),
+    row(8.0, 10.0, 3.0, 3.0, 1.8, 1.4),
+    row(10.0, 12.0, 4.0, 4.0, 2.5, 1.8),
+    row(12.0, 17.0, 5.0, 5.0, 3.0, 2.3),
+    row(17.0, 22.0, 6.0, 6.0, 3.5, 2.8),
+    row(22.0, 30.0, 8.0, 7.0, 4.0, 3.3),
+    row(30.0, 38.0, 10.0, 8.0, 5.0, 3.3),
+    row(38.0, 44.0, 12.0, 8.0, 5.0, 3.3),
+    row(44.0, 50.0, 14.0, 9.0, 5.5, 3.8),
+    row(50.0, 58.0, 16.0, 10.0, 6.0, 4.3),
+    row(58.0, 65.0, 18.0, 11.0, 7.0, 4.4),
+    row(65.0, 75.0, 20.0, 12.0, 7.5, 4.9),
+    row(75.0, 85.0, 22.0, 14.0, 9.0, 5.4),
+    row(85.0, 95.0, 25.0, 14.0, 9.0, 5.4),
+    row(95.0, 110.0, 28.0, 16.0, 10.0, 6.4),
+    row(110.0, 130.0, 32.0, 18.0, 11.0, 7.4),
+    row(130.0, 150.0, 36.0, 20.0, 12.0, 8.4),
+    row(150.0, 170.0, 40.0, 22.0, 13.0, 9.4),
+    row(170.0, 200.0, 45.0, 25.0, 15.0, 10.4),
+    row(200.0, 230.0, 50.0, 28.0, 17.0, 11.4),
+    row(230.0, 260.0, 56.0, 32.0, 20.0, 12.4),
+    row(260.0, 290.0, 63.0, 32.0, 20.0, 12.4),
+    row(290.0, 330.0, 70.0, 36.0, 22.0, 14.4),
+    row(330.0, 380.0, 80.0, 40.0, 25.0, 15.4),
+    row(380.0, 440.0, 90.0, 45.0, 28.0, 17.4),
+    row(440.0, 500.0, 100.0, 50.0, 31.0, 19.5),
+];
+
+/// The DIN 6885-1 row for a shaft of `d` mm (`over_mm < d ≤ up_to_mm`); `None` outside
+/// 6 < d ≤ 500 mm.
+pub fn din6885_row(d: f64) -> Option<&'static Din6885Row> {
+    DIN6885_1.iter().find(|r| d > r.over_mm && d <= r.up_to_mm)
+}
+
+/// DIN 6885-1 hub keyway `(width b, hub depth t2)`, mm, for a shaft (bore) of `d` mm, from
+/// [`DIN6885_1`]: e.g. over 12 up to 17 mm 5 × 2.3; over 17 up to 22 mm 6 × 2.8; over 22 up to
+/// 30 mm 8 × 3.3 (DESIGN §9).
 ///
 /// # Errors
 ///
-/// [`ExportError::KeywayNotInTable`] outside 12 < d ≤ 30 mm.
+/// [`ExportError::KeywayNotInTable`] outside 6 < d ≤ 500 mm (the error names the explicit
+/// width and depth, or no keyway, as what to give instead).
 pub fn din6885_hub_keyway(d: f64) -> Result<(f64, f64), ExportError> {
-    if d > 12.0 && d <= 17.0 {
-        Ok((5.0, 2.3))
-    } else if d > 17.0 && d <= 22.0 {
-        Ok((6.0, 2.8))
-    } else if d > 22.0 && d <= 30.0 {
-        Ok((8.0, 3.3))
-    } else {
-        Err(ExportError::KeywayNotInTable { bore_diameter: d })
-    }
+    din6885_row(d)
+        .map(|r| (r.width_mm, r.hub_depth_mm))
+        .ok_or(ExportError::KeywayNotInTable { bore_diameter: d })
 }
 
 fn check_chain(path: &ArcPath, what: &str) -> Result<(), ExportError> {
@@ -202,6 +274,108 @@ fn bore_outline(r: f64, w: f64, t2: f64, datum: f64) -> ArcPath {
         max_deviation: 0.0,
     };
     ccw.reversed()
+}
+
+/// The bore without a keyway as one closed clockwise chain of two half circles, starting in the
+/// datum direction (so the chain has the same first point as a keyed bore would have on its
+/// centreline).
+fn plain_bore(r: f64, datum: f64) -> ArcPath {
+    let a = (Vec2::from_angle(datum) * r).to_point();
+    let b = (Vec2::from_angle(datum) * -r).to_point();
+    let half = |start, end| Segment::Arc {
+        center: Point::ORIGIN,
+        radius: r,
+        start,
+        end,
+        ccw: false,
+    };
+    ArcPath {
+        segments: vec![half(a, b), half(b, a)],
+        closed: true,
+        max_deviation: 0.0,
+    }
+}
+
+/// Checks that the keyway's corners lie inside the contour and that its sides keep
+/// `min_wall_mm` from every contour sample.
+fn check_keyway_wall(
+    hole: &ArcPath,
+    samples: &[Point],
+    kw: f64,
+    kt2: f64,
+    min_wall_mm: f64,
+) -> Result<(), ExportError> {
+    let keyway_sides: Vec<Segment> = hole
+        .segments
+        .iter()
+        .filter(|s| matches!(s, Segment::Line { .. }))
+        .copied()
+        .collect();
+    let corners_inside = keyway_sides
+        .iter()
+        .all(|s| winding(samples, s.start()) != 0 && winding(samples, s.end()) != 0);
+    let key_wall = if corners_inside {
+        samples
+            .iter()
+            .map(|&p| {
+                keyway_sides
+                    .iter()
+                    .map(|s| s.distance_to(p))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(f64::INFINITY, f64::min)
+    } else {
+        0.0
+    };
+    if key_wall < min_wall_mm {
+        return Err(ExportError::KeywayCutsContour {
+            width: kw,
+            depth: kt2,
+            wall: key_wall,
+            min_wall: min_wall_mm,
+        });
+    }
+    Ok(())
+}
+
+/// The one lift-zero note of a disc drawing, in the one convention the drawings use: the angle
+/// from the keyway datum (centreline) to the lift curve's angle zero, counter-clockwise as seen
+/// on the drawing, in `[0, 360)` degrees, e.g. `LIFT ZERO: 270.0000 deg counter-clockwise from
+/// the keyway datum (0 to 360)`. Angles in radians, in the disc frame.
+///
+/// [`cam_disc`] writes it; callers should not add a second lift-zero line to
+/// [`PartNotes::extra`].
+pub fn lift_zero_note(datum_angle_rad: f64, zero_mark_angle_rad: f64) -> String {
+    let mut deg = (zero_mark_angle_rad - datum_angle_rad)
+        .to_degrees()
+        .rem_euclid(360.0);
+    // Printed to 4 decimals: 359.99996 would read "360.0000", which is 0.
+    if format!("{deg:.4}") == "360.0000" {
+        deg = 0.0;
+    }
+    format!("LIFT ZERO: {deg:.4} deg counter-clockwise from the keyway datum (0 to 360)")
+}
+
+/// The note line of a disc's roller radius and its lift, naming which lift is meant, e.g.
+/// `ROLLER RADIUS 8 MM; MAX ROLLER LIFT 8.0000 MM (ON THIS DISC); MAX VALVE LIFT 9.0000 MM`.
+///
+/// `roller_radius_mm`, `max_roller_lift_mm` in mm; `max_valve_lift_mm` (mm) is the valve's
+/// maximum lift the disc takes part in, `None` to leave it out. Numbers a user typed (the
+/// radius) are printed by [`label_number`], computed lifts to 0.1 µm.
+pub fn lift_note(
+    roller_radius_mm: f64,
+    max_roller_lift_mm: f64,
+    max_valve_lift_mm: Option<f64>,
+) -> String {
+    let mut s = format!(
+        "ROLLER RADIUS {} MM; MAX ROLLER LIFT {:.4} MM (ON THIS DISC)",
+        label_number(roller_radius_mm),
+        max_roller_lift_mm
+    );
+    if let Some(v) = max_valve_lift_mm {
+        s.push_str(&format!("; MAX VALVE LIFT {v:.4} MM"));
+    }
+    s
 }
 
 fn note_lines(notes: &PartNotes, path: Option<&ArcPath>) -> Vec<String> {
@@ -322,7 +496,7 @@ pub fn cam_disc_with_wall(
     } else {
         contour.clone()
     };
-    let (kw, kt2) = keyway.dimensions(bore_diameter_mm)?;
+    let key = keyway.dimensions(bore_diameter_mm)?;
     let r = 0.5 * bore_diameter_mm;
 
     // Wall checks on a dense sample of the contour.
@@ -344,37 +518,14 @@ pub fn cam_disc_with_wall(
             min_wall: min_wall_mm,
         });
     }
-    let hole = bore_outline(r, kw, kt2, datum_angle_rad);
-    let keyway_sides: Vec<Segment> = hole
-        .segments
-        .iter()
-        .filter(|s| matches!(s, Segment::Line { .. }))
-        .copied()
-        .collect();
-    let corners_inside = keyway_sides
-        .iter()
-        .all(|s| winding(&samples, s.start()) != 0 && winding(&samples, s.end()) != 0);
-    let key_wall = if corners_inside {
-        samples
-            .iter()
-            .map(|&p| {
-                keyway_sides
-                    .iter()
-                    .map(|s| s.distance_to(p))
-                    .fold(f64::INFINITY, f64::min)
-            })
-            .fold(f64::INFINITY, f64::min)
-    } else {
-        0.0
+    let hole = match key {
+        Some((kw, kt2)) => {
+            let hole = bore_outline(r, kw, kt2, datum_angle_rad);
+            check_keyway_wall(&hole, &samples, kw, kt2, min_wall_mm)?;
+            hole
+        }
+        None => plain_bore(r, datum_angle_rad),
     };
-    if key_wall < min_wall_mm {
-        return Err(ExportError::KeywayCutsContour {
-            width: kw,
-            depth: kt2,
-            wall: key_wall,
-            min_wall: min_wall_mm,
-        });
-    }
 
     let r_max = samples
         .iter()
@@ -426,18 +577,25 @@ pub fn cam_disc_with_wall(
         text: "LIFT 0".to_string(),
     });
     let mut lines = note_lines(notes, Some(&contour));
-    lines.push(format!(
-        "BORE: {bore_diameter_mm} mm, HUB KEYWAY {kw} x {kt2} mm{} (datum = keyway centreline)",
-        if keyway == Keyway::Din6885 {
-            " DIN 6885"
-        } else {
-            ""
-        }
-    ));
-    lines.push(format!(
-        "LIFT ZERO: {:.4} deg counter-clockwise from the keyway datum",
-        wrap_angle(zero_mark_angle_rad - datum_angle_rad).to_degrees()
-    ));
+    lines.push(match (key, keyway) {
+        (Some((kw, kt2)), Keyway::Din6885) => format!(
+            "BORE: {} mm, HUB KEYWAY {} x {} mm DIN 6885-1 (datum = keyway centreline)",
+            label_number(bore_diameter_mm),
+            label_number(kw),
+            label_number(kt2)
+        ),
+        (Some((kw, kt2)), _) => format!(
+            "BORE: {} mm, HUB KEYWAY {} x {} mm (width x hub depth; datum = keyway centreline)",
+            label_number(bore_diameter_mm),
+            label_number(kw),
+            label_number(kt2)
+        ),
+        (None, _) => format!(
+            "BORE: {} mm, NO KEYWAY (datum = the REFERENCE line from the centre)",
+            label_number(bore_diameter_mm)
+        ),
+    });
+    lines.push(lift_zero_note(datum_angle_rad, zero_mark_angle_rad));
     push_notes(&mut d, &lines);
     d.validate()?;
     Ok(d)
@@ -556,7 +714,9 @@ mod tests {
         tempfile::tempdir().expect("temp dir")
     }
 
-    /// Runs the acceptance gate; `None` (with a note) when the venv or the gate is missing.
+    /// Runs the acceptance gate; `None` when the venv or the gate is missing, after one line on
+    /// the terminal saying so (written past the test harness's capture, so it shows on a
+    /// passing run) — and a panic instead when `CI` is set, where a skipped gate is a failure.
     fn gate(file: &Path, args: &[String]) -> Option<(bool, String)> {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
         let py = std::env::var_os("HVVT_PYTHON")
@@ -566,11 +726,15 @@ mod tests {
             .map(PathBuf::from)
             .unwrap_or_else(|| root.join("../shared/tools/check_dxf.py"));
         if !py.exists() || !script.exists() {
-            println!(
-                "note: skipping the DXF gate ({} or {} missing)",
+            let msg = format!(
+                "DXF gate skipped: {} or {} missing; to run it: python3 -m venv .venv && \
+                 .venv/bin/pip install ezdxf numpy (or set HVVT_PYTHON, HVVT_DXF_GATE)",
                 py.display(),
                 script.display()
             );
+            assert!(std::env::var_os("CI").is_none(), "CI is set: {msg}");
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "note: {msg}");
             return None;
         }
         let out = Command::new(&py)
@@ -810,7 +974,7 @@ mod tests {
         let e = cam_disc(
             &contour,
             38.0,
-            Keyway::Custom {
+            Keyway::Explicit {
                 width_mm: 8.0,
                 depth_mm: 3.3,
             },
@@ -825,7 +989,7 @@ mod tests {
         let e = cam_disc(
             &contour,
             17.0,
-            Keyway::Custom {
+            Keyway::Explicit {
                 width_mm: 5.0,
                 depth_mm: 12.0,
             },
@@ -842,7 +1006,7 @@ mod tests {
         let e = cam_disc(
             &contour,
             17.0,
-            Keyway::Custom {
+            Keyway::Explicit {
                 width_mm: 5.0,
                 depth_mm: 10.5,
             },
@@ -856,7 +1020,7 @@ mod tests {
             "{e}"
         );
         // Outside the DIN table.
-        let e = cam_disc(&contour, 32.0, Keyway::Din6885, 0.0, 0.0, &n).expect_err("table");
+        let e = cam_disc(&contour, 6.0, Keyway::Din6885, 0.0, 0.0, &n).expect_err("table");
         assert!(matches!(e, ExportError::KeywayNotInTable { .. }), "{e}");
         // Open contour.
         let mut open = contour.clone();
@@ -882,12 +1046,218 @@ mod tests {
 
     #[test]
     fn din_table() {
+        // DESIGN §9's three rows, with the standard's "over … up to and including" bounds.
         assert_eq!(din6885_hub_keyway(17.0).ok(), Some((5.0, 2.3)));
+        assert_eq!(din6885_hub_keyway(12.001).ok(), Some((5.0, 2.3)));
+        assert_eq!(din6885_hub_keyway(17.001).ok(), Some((6.0, 2.8)));
         assert_eq!(din6885_hub_keyway(20.0).ok(), Some((6.0, 2.8)));
         assert_eq!(din6885_hub_keyway(22.0).ok(), Some((6.0, 2.8)));
+        assert_eq!(din6885_hub_keyway(22.5).ok(), Some((8.0, 3.3)));
         assert_eq!(din6885_hub_keyway(25.0).ok(), Some((8.0, 3.3)));
-        assert!(din6885_hub_keyway(30.5).is_err());
-        assert!(din6885_hub_keyway(10.0).is_err());
+        assert_eq!(din6885_hub_keyway(30.0).ok(), Some((8.0, 3.3)));
+        // Rows of DIN 6885-1:1968-08 below and above them, at their upper bounds.
+        for (d, b, t2) in [
+            (8.0, 2.0, 1.0),
+            (10.0, 3.0, 1.4),
+            (12.0, 4.0, 1.8),
+            (38.0, 10.0, 3.3),
+            (44.0, 12.0, 3.3),
+            (50.0, 14.0, 3.8),
+            (58.0, 16.0, 4.3),
+            (65.0, 18.0, 4.4),
+            (110.0, 28.0, 6.4),
+            (500.0, 100.0, 19.5),
+        ] {
+            assert_eq!(din6885_hub_keyway(d).ok(), Some((b, t2)), "d = {d}");
+        }
+        assert_eq!(din6885_hub_keyway(30.5).ok(), Some((10.0, 3.3)));
+        assert_eq!(din6885_hub_keyway(6.5).ok(), Some((2.0, 1.0)));
+        // "Over 6": a 6 mm shaft is below the table, as is anything above 500 mm.
+        for d in [6.0, 5.0, 500.5, f64::NAN] {
+            assert!(din6885_hub_keyway(d).is_err(), "d = {d}");
+        }
+        // The table is contiguous and increasing, and every row's key fits its grooves
+        // (t1 + t2 exceeds h by the back clearance of 0.2 to 0.5 mm).
+        for w in DIN6885_1.windows(2) {
+            assert_eq!(w[0].up_to_mm, w[1].over_mm);
+            assert!(w[1].width_mm > w[0].width_mm);
+        }
+        for r in &DIN6885_1 {
+            let clearance = r.shaft_depth_mm + r.hub_depth_mm - r.height_mm;
+            assert!(
+                (0.19..=0.51).contains(&clearance),
+                "{r:?}: clearance {clearance}"
+            );
+            assert!(r.width_mm < r.over_mm, "{r:?}: key wider than the shaft");
+        }
+        // The error names what to give instead.
+        let msg = din6885_hub_keyway(6.0).expect_err("6 mm").to_string();
+        assert!(
+            msg.contains("keyway_width")
+                && msg.contains("keyway_depth")
+                && msg.contains("\"none\"")
+                && msg.contains("bore of 6 mm"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn explicit_and_no_keyway() {
+        let contour = fit_closed(&test_cam(), 0.002).expect("fit");
+        let n = notes("cam disc");
+        // A 6 mm bore (not in the table) with an explicit 2 x 1 keyway.
+        let d = cam_disc(
+            &contour,
+            6.0,
+            Keyway::Explicit {
+                width_mm: 2.0,
+                depth_mm: 1.0,
+            },
+            0.0,
+            0.0,
+            &n,
+        )
+        .expect("explicit");
+        let bore = d
+            .on_layer(LAYER_BORE)
+            .find_map(|e| match e {
+                Entity::Path { path, .. } => Some(path.clone()),
+                _ => None,
+            })
+            .expect("bore");
+        // The keyway bottom lies bore/2 + t2 from the axis, 2 mm wide.
+        let bottom: Vec<Point> = bore
+            .segments
+            .iter()
+            .map(|s| s.start())
+            .filter(|p| (p.x - 4.0).abs() < 1e-12)
+            .collect();
+        assert_eq!(bottom.len(), 2, "{bore:?}");
+        assert!((bottom[0].distance(bottom[1]) - 2.0).abs() < 1e-12);
+        let texts = note_texts(&d);
+        assert!(
+            texts.iter().any(|t| {
+                t
+                == "BORE: 6 mm, HUB KEYWAY 2 x 1 mm (width x hub depth; datum = keyway centreline)"
+            }),
+            "{texts:?}"
+        );
+        // No keyway: a plain clockwise circle of two half arcs, and the note says so.
+        let d = cam_disc(&contour, 6.0, Keyway::None, 0.3, 0.0, &n).expect("none");
+        let bore = d
+            .on_layer(LAYER_BORE)
+            .find_map(|e| match e {
+                Entity::Path { path, .. } => Some(path.clone()),
+                _ => None,
+            })
+            .expect("bore");
+        assert_eq!(bore.segments.len(), 2);
+        assert!(bore.signed_area() < 0.0);
+        assert!((bore.signed_area().abs() - std::f64::consts::PI * 9.0).abs() < 1e-9);
+        assert!(bore.segments.iter().all(|s| matches!(*s,
+            Segment::Arc { radius, center, .. } if radius == 3.0 && center == Point::ORIGIN)));
+        let texts = note_texts(&d);
+        assert!(
+            texts.iter().any(|t| t.starts_with("BORE: 6 mm, NO KEYWAY")),
+            "{texts:?}"
+        );
+        // And both pass the gate as closed bores.
+        let dir = tmp();
+        let file = dir.path().join("none.dxf");
+        d.write_dxf(&file, DxfOptions::default()).expect("write");
+        let args = ["--closed".to_string(), LAYER_BORE.to_string()];
+        if let Some((ok, out)) = gate(&file, &args) {
+            assert!(ok, "gate failed on the plain bore:\n{out}");
+        }
+        // The table's refusal is the error naming the explicit fields.
+        let e = cam_disc(&contour, 6.0, Keyway::Din6885, 0.0, 0.0, &n).expect_err("table");
+        assert!(matches!(e, ExportError::KeywayNotInTable { .. }), "{e}");
+    }
+
+    fn note_texts(d: &Drawing) -> Vec<String> {
+        d.on_layer(LAYER_NOTES)
+            .filter_map(|e| match e {
+                Entity::Text { text, .. } => Some(text.clone()),
+                _ => None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn one_lift_zero_convention() {
+        // Keyway datum at +y, zero at -y... and at +x (the demo's -90 deg case).
+        assert_eq!(
+            lift_zero_note(std::f64::consts::FRAC_PI_2, 0.0),
+            "LIFT ZERO: 270.0000 deg counter-clockwise from the keyway datum (0 to 360)"
+        );
+        assert!(lift_zero_note(0.0, 1.0).starts_with("LIFT ZERO: 57.2958 deg"));
+        // Just below a full turn prints 0, not 360.0000.
+        assert!(lift_zero_note(0.0, -1e-9).starts_with("LIFT ZERO: 0.0000 deg"));
+        let contour = fit_closed(&test_cam(), 0.002).expect("fit");
+        let d = cam_disc(
+            &contour,
+            17.0,
+            Keyway::Din6885,
+            std::f64::consts::FRAC_PI_2,
+            0.0,
+            &notes("cam"),
+        )
+        .expect("d");
+        let texts = note_texts(&d);
+        let zero: Vec<&String> = texts.iter().filter(|t| t.contains("ZERO")).collect();
+        assert_eq!(zero.len(), 1, "{texts:?}");
+        assert!(zero[0].contains(" 270.0000 deg"), "{zero:?}");
+        assert!(
+            texts.iter().any(|t| t
+                == "BORE: 17 mm, HUB KEYWAY 5 x 2.3 mm DIN 6885-1 (datum = keyway centreline)"),
+            "{texts:?}"
+        );
+        assert_eq!(
+            lift_note(8.0, 8.0 + 3e-11, Some(9.0 - 6e-11)),
+            "ROLLER RADIUS 8 MM; MAX ROLLER LIFT 8.0000 MM (ON THIS DISC); MAX VALVE LIFT 9.0000 MM"
+        );
+        assert_eq!(
+            lift_note(7.5, 4.334131, None),
+            "ROLLER RADIUS 7.5 MM; MAX ROLLER LIFT 4.3341 MM (ON THIS DISC)"
+        );
+    }
+
+    #[test]
+    fn extents_hold_every_text_box() {
+        let contour = fit_closed(&test_cam(), 0.002).expect("fit");
+        let d = cam_disc(&contour, 17.0, Keyway::Din6885, 0.0, 0.0, &notes("cam")).expect("d");
+        for opts in [
+            DxfOptions::default(),
+            DxfOptions {
+                version: DxfVersion::R2000,
+                polylines: true,
+            },
+        ] {
+            let text = d.to_dxf_with(opts);
+            let h = read::header_points(&text);
+            let (lo, hi) = (h["$EXTMIN"], h["$EXTMAX"]);
+            let ents = read::entities(&text);
+            let texts: Vec<&read::Ent> = ents.iter().filter(|e| e.kind == "TEXT").collect();
+            assert!(texts.len() >= 8);
+            for t in &texts {
+                let (x, y, ht) = (t.f(10), t.f(20), t.f(40));
+                let n = t.get(1).expect("text").chars().count() as f64;
+                // The bottom line's descenders and the longest line's end are inside.
+                assert!(y - 0.35 * ht >= lo.1 - 1e-9, "{t:?} below $EXTMIN {lo:?}");
+                assert!(x + n * ht <= hi.0 + 1e-9, "{t:?} right of $EXTMAX {hi:?}");
+                assert!(x >= lo.0 - 1e-9 && y + ht <= hi.1 + 1e-9);
+            }
+            // $EXTMIN is not a baseline: it lies a descent below the lowest one.
+            let lowest = texts.iter().map(|t| t.f(20)).fold(f64::INFINITY, f64::min);
+            assert!((lowest - lo.1 - 0.35 * 2.5).abs() < 1e-9, "{lowest} {lo:?}");
+            // Geometry too: every ARC's ends and the contour's extreme radius.
+            for e in ents.iter().filter(|e| e.kind == "ARC") {
+                let (a, b) = e.ends();
+                for p in [a, b] {
+                    assert!(p.0 >= lo.0 && p.0 <= hi.0 && p.1 >= lo.1 && p.1 <= hi.1);
+                }
+            }
+        }
     }
 
     #[test]

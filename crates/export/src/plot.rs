@@ -580,6 +580,27 @@ fn decorate_root(chart: &Chart, svg: String) -> String {
     )
 }
 
+/// A number for a label or legend as a user typed it, without binary floating-point noise:
+/// rounded to 12 significant digits (noise from arithmetic on typed decimals sits in the 16th
+/// and 17th), then printed in the shortest form that reads back as that value, never in
+/// exponent form. `105.00000000000001` → `"105"`, `0.1 + 0.2` → `"0.3"`, `2.5` → `"2.5"`,
+/// `-0.0` → `"0"`, `1e-7` → `"0.0000001"`; non-finite values as `"NaN"`, `"inf"`, `"-inf"`.
+pub fn label_number(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    let s = format!("{rounded}");
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s
+    }
+}
+
 fn series_color(i: usize) -> RGBColor {
     let (r, g, b) = PALETTE[i % PALETTE.len()];
     RGBColor(r, g, b)
