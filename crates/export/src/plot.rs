@@ -36,6 +36,7 @@
 
 use std::fmt;
 
+use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -233,11 +234,209 @@ fn drawing_err(e: impl fmt::Display) -> PlotError {
     PlotError::Drawing(e.to_string())
 }
 
+/// Font sizes in pixels, one set for every chart: title, subtitle, tick labels, axis
+/// descriptions, legend.
+pub const TITLE_FONT_PX: u32 = 20;
+/// Subtitle (the "constant" notes) font size, px.
+pub const SUBTITLE_FONT_PX: u32 = 14;
+/// Tick label font size, px.
+pub const TICK_FONT_PX: u32 = 14;
+/// Axis description font size, px.
+pub const AXIS_FONT_PX: u32 = 16;
+/// Legend font size, px.
+pub const LEGEND_FONT_PX: u32 = 14;
+
+/// Estimated advance of one character as a multiple of the font size: an upper bound for the
+/// sans-serif fonts browsers fall back to (DejaVu Sans, the widest common one, averages 0.55 em
+/// on mixed text), used to wrap titles and cut legend names so that they fit.
+pub const CHAR_WIDTH_EM: f64 = 0.6;
+
+/// Relative resolution below which an axis's data span counts as no span: `span ≤ 1e-7 ×
+/// magnitude` is below anything seven significant digits can show (9 mm ± 6e-11 mm is a
+/// constant 9 mm, not a curve).
+pub const RELATIVE_RESOLUTION: f64 = 1e-7;
+
+/// Absolute resolution below which a span (and a magnitude) is no span: the charts plot mm,
+/// degrees and mm per radian powers, where 1e-9 is numerical noise.
+pub const ABSOLUTE_RESOLUTION: f64 = 1e-9;
+
+/// How one axis is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AxisPlan {
+    /// The visible range.
+    range: (f64, f64),
+    /// `Some(v)`: the data are the constant `v` (within the resolutions); the axis shows one
+    /// label at `v` and the chart a "(constant …)" subtitle.
+    constant: Option<f64>,
+}
+
+/// The visible range of one axis and whether its data are constant: an explicit range as
+/// given; otherwise the finite `data` and `limits`, widened by `margin` of their span on each
+/// side, or, when the span is below [`RELATIVE_RESOLUTION`] × magnitude or
+/// [`ABSOLUTE_RESOLUTION`], a constant padded by 5 % of its magnitude (at least 1) on each side.
+/// No values give (0, 1).
+fn plan_axis(
+    axis: &'static str,
+    explicit: Option<(f64, f64)>,
+    data: impl Iterator<Item = f64> + Clone,
+    limits: impl Iterator<Item = f64>,
+    margin: f64,
+) -> Result<AxisPlan, PlotError> {
+    if let Some(r) = explicit {
+        return Ok(AxisPlan {
+            range: checked_range(axis, r)?,
+            constant: None,
+        });
+    }
+    let has_data = data.clone().any(f64::is_finite);
+    let (lo, hi) = data
+        .chain(limits)
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if lo > hi {
+        return Ok(AxisPlan {
+            range: (0.0, 1.0),
+            constant: None,
+        });
+    }
+    let span = hi - lo;
+    let magnitude = lo.abs().max(hi.abs());
+    if span <= RELATIVE_RESOLUTION * magnitude || span <= ABSOLUTE_RESOLUTION {
+        let mid = 0.5 * (lo + hi);
+        let v = if mid.abs() <= ABSOLUTE_RESOLUTION {
+            0.0
+        } else {
+            mid
+        };
+        let pad = (0.05 * v.abs()).max(1.0);
+        return Ok(AxisPlan {
+            range: (v - pad, v + pad),
+            // Only data make a constant worth a note; a lone limit line is just a range.
+            constant: has_data.then_some(v),
+        });
+    }
+    Ok(AxisPlan {
+        range: (lo - margin * span, hi + margin * span),
+        constant: None,
+    })
+}
+
+/// The range spanned by the finite `data` and `limits` (see [`plan_axis`]).
+#[cfg(test)]
+fn auto_range(
+    data: impl Iterator<Item = f64> + Clone,
+    limits: impl Iterator<Item = f64>,
+    margin: f64,
+) -> (f64, f64) {
+    plan_axis("x", None, data, limits, margin)
+        .map(|p| p.range)
+        .unwrap_or((0.0, 1.0))
+}
+
+/// A constant axis value as its one label: at least 3 decimals and 4 significant digits
+/// (`9` → `9.000`, `0.000123456` → `0.0001235`, `378.178` → `378.178`), `0` as `0`.
+pub fn constant_label(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return label_number(v);
+    }
+    let mag = v.abs().log10().floor();
+    let decimals = (3.0 - mag).clamp(3.0, 12.0) as usize;
+    format_tick(v, decimals)
+}
+
+/// The unit in an axis description's trailing brackets (`"valve lift [mm]"` → `"mm"`).
+fn unit_of(label: &str) -> Option<&str> {
+    let open = label.rfind('[')?;
+    let close = label[open..].find(']')? + open;
+    let unit = label[open + 1..close].trim();
+    (!unit.is_empty()).then_some(unit)
+}
+
+/// The subtitle naming the constant axes: `(constant 9.000 mm)` for one, `(x constant … ; y
+/// constant …)` for both, `None` for neither.
+fn constant_subtitle(chart: &Chart, x: &AxisPlan, y: &AxisPlan) -> Option<String> {
+    let part = |v: f64, label: &str| match unit_of(label) {
+        Some(u) => format!("constant {} {u}", constant_label(v)),
+        None => format!("constant {}", constant_label(v)),
+    };
+    match (x.constant, y.constant) {
+        (None, None) => None,
+        (Some(v), None) => Some(format!("({})", part(v, &chart.x_label))),
+        (None, Some(v)) => Some(format!("({})", part(v, &chart.y_label))),
+        (Some(a), Some(b)) => Some(format!(
+            "(x {}; y {})",
+            part(a, &chart.x_label),
+            part(b, &chart.y_label)
+        )),
+    }
+}
+
+/// Estimated width in pixels of `text` at `font_px` (see [`CHAR_WIDTH_EM`]).
+pub fn text_width_px(text: &str, font_px: u32) -> f64 {
+    CHAR_WIDTH_EM * f64::from(font_px) * text.chars().count() as f64
+}
+
+/// `text` broken at spaces into lines no wider than `max_px` at `font_px`, at most `max_lines`;
+/// the last line is cut with "…" when the text does not fit.
+pub fn wrap_text(text: &str, font_px: u32, max_px: f64, max_lines: usize) -> Vec<String> {
+    let max_chars = fit_chars(max_px, font_px);
+    let mut lines: Vec<String> = Vec::new();
+    let mut current = String::new();
+    for word in text.split_whitespace() {
+        let candidate = if current.is_empty() {
+            word.to_string()
+        } else {
+            format!("{current} {word}")
+        };
+        if candidate.chars().count() <= max_chars || current.is_empty() {
+            current = candidate;
+        } else {
+            lines.push(std::mem::take(&mut current));
+            current = word.to_string();
+        }
+    }
+    if !current.is_empty() {
+        lines.push(current);
+    }
+    if lines.len() > max_lines {
+        let rest = lines.split_off(max_lines - 1).join(" ");
+        lines.push(rest);
+    }
+    for line in &mut lines {
+        *line = ellipsize(line, max_chars);
+    }
+    lines
+}
+
+/// How many characters fit `max_px` at `font_px` (at least 2).
+fn fit_chars(max_px: f64, font_px: u32) -> usize {
+    ((max_px / (CHAR_WIDTH_EM * f64::from(font_px)))
+        .floor()
+        .max(2.0)) as usize
+}
+
+/// `s` cut to `max_chars` characters, the last one "…", when longer.
+fn ellipsize(s: &str, max_chars: usize) -> String {
+    if s.chars().count() <= max_chars {
+        s.to_string()
+    } else {
+        let mut t: String = s.chars().take(max_chars.saturating_sub(1)).collect();
+        t.push('…');
+        t
+    }
+}
+
 /// Renders `chart` as a standalone SVG document of `width` × `height` pixels (no XML prolog, so
 /// it can be inlined in HTML as is).
 ///
-/// The plot area is on the left, the legend naming every series and limit line on the right. See
-/// the [module documentation](self) for the group structure that identifies each series.
+/// The title (wrapped to two lines when it is wider than the image) and a subtitle naming
+/// constant axes are at the top, the plot area on the left, the legend naming every series and
+/// limit line on the right. An axis whose data do not vary (see [`RELATIVE_RESOLUTION`]) is
+/// padded around the value and shows that one value as its only label. A line series with a
+/// single visible point is drawn as a marker. See the [module documentation](self) for the group
+/// structure that identifies each series.
 ///
 /// # Errors
 ///
@@ -247,40 +446,42 @@ pub fn render_svg(chart: &Chart, width: u32, height: u32) -> Result<String, Plot
     if width < 200 || height < 150 {
         return Err(PlotError::InvalidSize { width, height });
     }
-    let x_range = match chart.x_range {
-        Some(r) => checked_range("x", r)?,
-        None => auto_range(
-            chart
-                .series
+    // Only points with both coordinates finite are drawn, so only they set the ranges.
+    let drawable = || {
+        chart.series.iter().flat_map(|s| {
+            s.points
                 .iter()
-                .flat_map(|s| s.points.iter().map(|p| p.0)),
-            limit_values(chart, LimitAxis::Vertical),
-            // Lines span the x range edge to edge; markers need room for their radius.
-            if chart.series.iter().any(|s| s.style == SeriesStyle::Markers) {
-                0.05
-            } else {
-                0.0
-            },
-        ),
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+        })
     };
-    let y_range = match chart.y_range {
-        Some(r) => checked_range("y", r)?,
-        None => auto_range(
-            chart
-                .series
-                .iter()
-                .flat_map(|s| s.points.iter().map(|p| p.1)),
-            limit_values(chart, LimitAxis::Horizontal),
-            0.05,
-        ),
-    };
+    let xs = || drawable().map(|p| p.0);
+    let ys = || drawable().map(|p| p.1);
+    let x_plan = plan_axis(
+        "x",
+        chart.x_range,
+        xs(),
+        limit_values(chart, LimitAxis::Vertical),
+        // Lines span the x range edge to edge; markers need room for their radius.
+        if chart.series.iter().any(|s| s.style == SeriesStyle::Markers) {
+            0.05
+        } else {
+            0.0
+        },
+    )?;
+    let y_plan = plan_axis(
+        "y",
+        chart.y_range,
+        ys(),
+        limit_values(chart, LimitAxis::Horizontal),
+        0.05,
+    )?;
 
     let mut markers = Markers::default();
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, (width, height)).into_drawing_area();
         root.fill(&RGBColor(255, 255, 255)).map_err(drawing_err)?;
-        draw_chart(chart, &root, x_range, y_range, &mut markers)?;
+        draw_chart(chart, &root, x_plan, y_plan, &mut markers)?;
         root.present().map_err(drawing_err)?;
     }
     let svg = markers.apply(buf)?;
@@ -291,22 +492,60 @@ pub fn render_svg(chart: &Chart, width: u32, height: u32) -> Result<String, Plot
 fn draw_chart(
     chart: &Chart,
     root: &DrawingArea<SVGBackend<'_>, Shift>,
-    x_range: (f64, f64),
-    y_range: (f64, f64),
+    x_plan: AxisPlan,
+    y_plan: AxisPlan,
     markers: &mut Markers,
 ) -> Result<(), PlotError> {
+    let (x_range, y_range) = (x_plan.range, y_plan.range);
     let (width, _) = root.dim_in_pixel();
+    let w = i32::try_from(width).unwrap_or(i32::MAX);
+
+    // Title and subtitle, centred over the whole image, in a strip of their own height.
+    let title_lines = if chart.title.is_empty() {
+        Vec::new()
+    } else {
+        wrap_text(
+            &clean(&chart.title),
+            TITLE_FONT_PX,
+            f64::from(width) - 24.0,
+            2,
+        )
+    };
+    let subtitle = constant_subtitle(chart, &x_plan, &y_plan)
+        .map(|s| ellipsize(&s, fit_chars(f64::from(width) - 24.0, SUBTITLE_FONT_PX)));
+    let title_px = i32::try_from(TITLE_FONT_PX).unwrap_or(20);
+    let sub_px = i32::try_from(SUBTITLE_FONT_PX).unwrap_or(14);
+    let mut top = 8;
+    for line in &title_lines {
+        root.draw(&Text::new(
+            line.clone(),
+            (w / 2, top),
+            TextStyle::from(("sans-serif", f64::from(TITLE_FONT_PX)).into_font())
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(drawing_err)?;
+        top += title_px + 4;
+    }
+    if let Some(sub) = &subtitle {
+        root.draw(&Text::new(
+            sub.clone(),
+            (w / 2, top),
+            TextStyle::from(("sans-serif", f64::from(SUBTITLE_FONT_PX)).into_font())
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(drawing_err)?;
+        top += sub_px + 4;
+    }
+    let body = root.margin(u32::try_from(top).unwrap_or(0), 0, 0, 0);
+
     let legend_width = legend_width(chart, width);
-    let (plot_area, legend_area) = root.split_horizontally(width - legend_width);
+    let (plot_area, legend_area) = body.split_horizontally(width - legend_width);
 
     let mut builder = ChartBuilder::on(&plot_area);
     builder
         .margin(12)
         .x_label_area_size(48)
         .y_label_area_size(68);
-    if !chart.title.is_empty() {
-        builder.caption(clean(&chart.title), ("sans-serif", 20).into_font());
-    }
     let mut ctx = builder
         .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
         .map_err(drawing_err)?;
@@ -315,20 +554,31 @@ fn draw_chart(
     let y_decimals = tick_decimals(y_range, Y_LABELS);
     let x_fmt = move |v: &f64| format_tick(*v, x_decimals);
     let y_fmt = move |v: &f64| format_tick(*v, y_decimals);
+    let tick_font = ("sans-serif", f64::from(TICK_FONT_PX)).into_font();
     ctx.configure_mesh()
         .x_desc(clean(&chart.x_label))
         .y_desc(clean(&chart.y_label))
-        .x_labels(X_LABELS)
-        .y_labels(Y_LABELS)
+        // A constant axis gets its one label below, not plotters' ticks around it.
+        .x_labels(if x_plan.constant.is_some() {
+            0
+        } else {
+            X_LABELS
+        })
+        .y_labels(if y_plan.constant.is_some() {
+            0
+        } else {
+            Y_LABELS
+        })
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
-        .label_style(("sans-serif", 14).into_font())
-        .axis_desc_style(("sans-serif", 16).into_font())
+        .label_style(tick_font.clone())
+        .axis_desc_style(("sans-serif", f64::from(AXIS_FONT_PX)).into_font())
         .bold_line_style(RGBColor(0, 0, 0).mix(0.12))
         .light_line_style(RGBColor(0, 0, 0).mix(0.04))
         .axis_style(RGBColor(0, 0, 0))
         .draw()
         .map_err(drawing_err)?;
+    draw_constant_ticks(root, &ctx, x_plan, y_plan)?;
 
     // The series and limits are drawn on the plotting area in data coordinates.
     let area = ctx.plotting_area();
@@ -343,21 +593,32 @@ fn draw_chart(
                 escape_xml(&name)
             ),
         )?;
+        let runs = clip_polyline(&series.points, x_range, y_range);
+        let visible: Vec<(f64, f64)> = series
+            .points
+            .iter()
+            .copied()
+            .filter(|p| inside(*p, x_range, y_range))
+            .collect();
         match series.style {
+            // A line of one visible point (or none drawn between visible points) would draw
+            // nothing: mark the points instead, so that every series with data shows.
+            SeriesStyle::Line if runs.is_empty() => {
+                for &p in &visible {
+                    area.draw(&Circle::new(p, 3, color.filled()))
+                        .map_err(drawing_err)?;
+                }
+            }
             SeriesStyle::Line => {
                 let style = ShapeStyle::from(&color).stroke_width(2);
-                for run in clip_polyline(&series.points, x_range, y_range) {
+                for run in runs {
                     area.draw(&PathElement::new(run, style))
                         .map_err(drawing_err)?;
                 }
             }
             SeriesStyle::Markers => {
                 let style = color.filled();
-                for &p in series
-                    .points
-                    .iter()
-                    .filter(|p| inside(**p, x_range, y_range))
-                {
+                for &p in &visible {
                     area.draw(&Circle::new(p, 3, style)).map_err(drawing_err)?;
                 }
             }
@@ -397,6 +658,52 @@ fn draw_chart(
     draw_legend(chart, &legend_area, root, markers)
 }
 
+/// The one tick, grid line and label of each constant axis, at its value.
+fn draw_constant_ticks(
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    ctx: &plotters::chart::ChartContext<
+        '_,
+        SVGBackend<'_>,
+        Cartesian2d<RangedCoordf64, RangedCoordf64>,
+    >,
+    x_plan: AxisPlan,
+    y_plan: AxisPlan,
+) -> Result<(), PlotError> {
+    let (x_range, y_range) = (x_plan.range, y_plan.range);
+    let font = ("sans-serif", f64::from(TICK_FONT_PX)).into_font();
+    let grid = ShapeStyle::from(&RGBColor(0, 0, 0).mix(0.12)).stroke_width(1);
+    let black = ShapeStyle::from(&RGBColor(0, 0, 0)).stroke_width(1);
+    if let Some(v) = y_plan.constant {
+        let (x0, y) = ctx.backend_coord(&(x_range.0, v));
+        let (x1, _) = ctx.backend_coord(&(x_range.1, v));
+        root.draw(&PathElement::new(vec![(x0, y), (x1, y)], grid))
+            .map_err(drawing_err)?;
+        root.draw(&PathElement::new(vec![(x0 - 5, y), (x0, y)], black))
+            .map_err(drawing_err)?;
+        root.draw(&Text::new(
+            constant_label(v),
+            (x0 - 8, y),
+            TextStyle::from(font.clone()).pos(Pos::new(HPos::Right, VPos::Center)),
+        ))
+        .map_err(drawing_err)?;
+    }
+    if let Some(v) = x_plan.constant {
+        let (x, y0) = ctx.backend_coord(&(v, y_range.0));
+        let (_, y1) = ctx.backend_coord(&(v, y_range.1));
+        root.draw(&PathElement::new(vec![(x, y0), (x, y1)], grid))
+            .map_err(drawing_err)?;
+        root.draw(&PathElement::new(vec![(x, y0), (x, y0 + 5)], black))
+            .map_err(drawing_err)?;
+        root.draw(&Text::new(
+            constant_label(v),
+            (x, y0 + 8),
+            TextStyle::from(font).pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(drawing_err)?;
+    }
+    Ok(())
+}
+
 /// Draws the legend into `area` (the strip right of the plot).
 fn draw_legend(
     chart: &Chart,
@@ -414,8 +721,11 @@ fn draw_legend(
     let top = 44;
     // Shrink the line pitch when many entries must fit the height.
     let count = i32::try_from(entries).unwrap_or(i32::MAX);
-    let pitch = ((h - top - 20) / count.max(1)).clamp(8, 20);
-    let font_size = f64::from(pitch.min(16)).max(8.0);
+    let pitch = ((h - top - 20) / count.max(1)).clamp(8, 22);
+    // One legend font for every chart; only a legend too long for the image shrinks it.
+    let legend_px = i32::try_from(LEGEND_FONT_PX).unwrap_or(14);
+    let font_size = f64::from(pitch.min(legend_px + 4) - 4).max(8.0);
+    let max_chars = fit_chars(f64::from(w - 44 - 10), LEGEND_FONT_PX);
     let text_style = TextStyle::from(("sans-serif", font_size).into_font())
         .pos(Pos::new(HPos::Left, VPos::Center));
 
@@ -450,8 +760,12 @@ fn draw_legend(
                 .draw(&Circle::new((23, y), 3, color.filled()))
                 .map_err(drawing_err)?,
         }
-        area.draw(&Text::new(name, (44, y), text_style.clone()))
-            .map_err(drawing_err)?;
+        area.draw(&Text::new(
+            ellipsize(&legend_label(series), max_chars),
+            (44, y),
+            text_style.clone(),
+        ))
+        .map_err(drawing_err)?;
         markers.close(root)?;
         y += pitch;
     }
@@ -470,12 +784,30 @@ fn draw_legend(
             ShapeStyle::from(&limit_color).stroke_width(2),
         ))
         .map_err(drawing_err)?;
-        area.draw(&Text::new(name, (44, y), text_style.clone()))
-            .map_err(drawing_err)?;
+        area.draw(&Text::new(
+            ellipsize(&name, max_chars),
+            (44, y),
+            text_style.clone(),
+        ))
+        .map_err(drawing_err)?;
         markers.close(root)?;
         y += pitch;
     }
     markers.close(root)
+}
+
+/// The legend text of a series: its name, marked "(no data)" when it has no drawable point.
+fn legend_label(series: &Series) -> String {
+    let name = clean(&series.name);
+    if series
+        .points
+        .iter()
+        .any(|p| p.0.is_finite() && p.1.is_finite())
+    {
+        name
+    } else {
+        format!("{name} (no data)")
+    }
 }
 
 /// Width in pixels reserved for the legend: enough for the longest name, at most a third of the
@@ -484,13 +816,15 @@ fn legend_width(chart: &Chart, width: u32) -> u32 {
     let longest = chart
         .series
         .iter()
-        .map(|s| s.name.chars().count())
-        .chain(chart.limits.iter().map(|l| l.name.chars().count()))
+        .map(|s| legend_label(s).chars().count())
+        .chain(chart.limits.iter().map(|l| clean(&l.name).chars().count()))
         .max();
     match longest {
         None => 0,
         Some(chars) => {
-            let wanted = 60 + 8 * u32::try_from(chars).unwrap_or(u32::MAX / 16);
+            // Sample line, gaps and the name at the legend font.
+            let name_px = CHAR_WIDTH_EM * f64::from(LEGEND_FONT_PX) * chars as f64;
+            let wanted = 56 + name_px.ceil() as u32;
             wanted.clamp(100, width / 3)
         }
     }
@@ -622,47 +956,28 @@ fn checked_range(axis: &'static str, range: (f64, f64)) -> Result<(f64, f64), Pl
     }
 }
 
-/// The range spanned by the finite `data` and `limits`, widened by `margin` of its span on each
-/// side; a degenerate range is widened to a unit interval around its value, no values give (0, 1).
-fn auto_range(
-    data: impl Iterator<Item = f64>,
-    limits: impl Iterator<Item = f64>,
-    margin: f64,
-) -> (f64, f64) {
-    let (lo, hi) = data
-        .chain(limits)
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-    if lo > hi {
-        return (0.0, 1.0);
-    }
-    let span = hi - lo;
-    if span <= f64::EPSILON * lo.abs().max(hi.abs()).max(1.0) {
-        let half = (0.5 * lo.abs()).max(0.5);
-        return (lo - half, hi + half);
-    }
-    (lo - margin * span, hi + margin * span)
-}
-
 /// Number of tick labels requested from plotters on the x and y axis.
 const X_LABELS: usize = 10;
 const Y_LABELS: usize = 8;
 
-/// The fewest decimals (at most 9) that print every tick plotters places on `range` (asked for
-/// at most `labels` ticks) exactly, so all tick labels of an axis share one format.
+/// The fewest decimals (at most 12) that print every tick plotters places on `range` (asked for
+/// at most `labels` ticks) exactly and tell every tick from its neighbours, so all tick labels
+/// of an axis share one format and no two read the same. The ticks follow the span (plotters
+/// steps by 1, 2 or 5 × 10^k), so the digits shown are the ones the span resolves.
 fn tick_decimals(range: (f64, f64), labels: usize) -> usize {
     let ticks = RangedCoordf64::from(range.0..range.1).key_points(BoldPoints(labels));
     let scale = (range.1 - range.0).abs().max(f64::MIN_POSITIVE);
-    (0..9)
+    (0..=12)
         .find(|&d| {
-            let f = 10f64.powi(i32::try_from(d).unwrap_or(9));
-            ticks
+            let f = 10f64.powi(i32::try_from(d).unwrap_or(12));
+            let exact = ticks
                 .iter()
-                .all(|t| ((t * f).round() / f - t).abs() <= 1e-9 * scale)
+                .all(|t| ((t * f).round() / f - t).abs() <= 1e-9 * scale);
+            let mut texts: Vec<String> = ticks.iter().map(|&t| format_tick(t, d)).collect();
+            texts.dedup();
+            exact && texts.len() == ticks.len()
         })
-        .unwrap_or(9)
+        .unwrap_or(12)
 }
 
 fn format_tick(v: f64, decimals: usize) -> String {
@@ -1013,5 +1328,347 @@ mod tests {
         assert_eq!(tick_decimals((0.0, 0.045), 10), 3);
         assert_eq!(format_tick(-0.0001, 2), "0.00");
         assert_eq!(format_tick(-1.5, 1), "-1.5");
+    }
+}
+
+/// Degenerate data: the charts of the reference design (constant maximum lift) and of families
+/// with one point, one phase, zero lift or no data, checked by the SVG's text and coordinates.
+#[cfg(test)]
+mod degenerate {
+    use super::*;
+
+    /// One `<text>` element: position, anchor, font size as written, rotation and content.
+    #[derive(Debug, Clone)]
+    struct TextEl {
+        x: f64,
+        y: f64,
+        anchor: String,
+        size: f64,
+        rotated: bool,
+        text: String,
+    }
+
+    /// The font size plotters writes for a nominal size (it divides by 1.24).
+    fn written(nominal: u32) -> f64 {
+        f64::from(nominal) / 1.24
+    }
+
+    fn is_size(t: &TextEl, nominal: u32) -> bool {
+        (t.size - written(nominal)).abs() < 1e-9
+    }
+
+    fn attr(tag: &str, name: &str) -> Option<String> {
+        let key = format!(" {name}=\"");
+        let at = tag.find(&key)? + key.len();
+        let end = tag[at..].find('"')? + at;
+        Some(tag[at..end].to_string())
+    }
+
+    fn texts(svg: &str) -> Vec<TextEl> {
+        let mut out = Vec::new();
+        let mut rest = svg;
+        while let Some(at) = rest.find("<text") {
+            let open_end = rest[at..].find('>').expect("tag") + at;
+            let tag = &rest[at..open_end];
+            let close = rest[open_end..].find("</text>").expect("close") + open_end;
+            let text = rest[open_end + 1..close].trim().to_string();
+            let num = |n: &str| {
+                attr(tag, n)
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(f64::NAN)
+            };
+            out.push(TextEl {
+                x: num("x"),
+                y: num("y"),
+                anchor: attr(tag, "text-anchor").unwrap_or_else(|| "start".into()),
+                size: attr(tag, "font-size")
+                    .and_then(|v| v.trim_end_matches("px").parse().ok())
+                    .unwrap_or(f64::NAN),
+                rotated: attr(tag, "transform").is_some_and(|t| t.starts_with("rotate(")),
+                text,
+            });
+            rest = &rest[close..];
+        }
+        out
+    }
+
+    /// Extent along the text's run (horizontal, or vertical for the rotated y description)
+    /// by the width estimate the layout uses, applied to the written font size.
+    fn extent(t: &TextEl) -> (f64, f64) {
+        let w = CHAR_WIDTH_EM * t.size * t.text.chars().count() as f64;
+        let at = if t.rotated { t.y } else { t.x };
+        match t.anchor.as_str() {
+            "middle" => (at - 0.5 * w, at + 0.5 * w),
+            "end" => (at - w, at),
+            _ => (at, at + w),
+        }
+    }
+
+    /// Checks every text of `svg` (`width` × `height`): inside the canvas, no two tick labels
+    /// of one axis alike, and returns the texts.
+    fn check_texts(svg: &str, width: f64, height: f64) -> Vec<TextEl> {
+        let ts = texts(svg);
+        for t in &ts {
+            let (a, b) = extent(t);
+            let (run, across) = if t.rotated {
+                (height, (t.x, width))
+            } else {
+                (width, (t.y, height))
+            };
+            assert!(
+                a >= 0.0 && b <= run && across.0 >= 0.0 && across.0 <= across.1,
+                "text outside the {width}x{height} canvas: {t:?}"
+            );
+            assert!(!t.text.is_empty(), "empty text element {t:?}");
+        }
+        // Tick labels: the texts at the tick font size. Rows (x axis) share y, columns
+        // (y axis) share x and anchor "end".
+        let ticks: Vec<&TextEl> = ts
+            .iter()
+            .filter(|t| is_size(t, TICK_FONT_PX) && !t.text.starts_with('('))
+            .collect();
+        for group in [
+            ticks
+                .iter()
+                .filter(|t| t.anchor == "end")
+                .map(|t| t.text.clone())
+                .collect::<Vec<_>>(),
+            ticks
+                .iter()
+                .filter(|t| t.anchor == "middle")
+                .map(|t| t.text.clone())
+                .collect::<Vec<_>>(),
+        ] {
+            let mut sorted = group.clone();
+            sorted.sort();
+            sorted.dedup();
+            assert_eq!(
+                sorted.len(),
+                group.len(),
+                "duplicate tick labels: {group:?}"
+            );
+        }
+        ts
+    }
+
+    fn maybe_save(name: &str, svg: &str) {
+        // For looking at the charts: HVVT_PLOT_DIR=/tmp/… cargo test -p hvvt-export degenerate
+        if let Some(dir) = std::env::var_os("HVVT_PLOT_DIR") {
+            let dir = std::path::PathBuf::from(dir);
+            std::fs::create_dir_all(&dir).expect("dir");
+            std::fs::write(dir.join(format!("{name}.svg")), svg).expect("write");
+        }
+    }
+
+    /// Figure 13 of the reference design: maximum lift 9 mm at every phase (to 6e-11 mm)
+    /// against the duration.
+    fn constant_lift_chart() -> Chart {
+        let mut c = Chart::new(
+            "Maximum lift against duration (HVVT opening duration, 16 phases)",
+            "duration at 0.3 mm [degCA]",
+            "maximum valve lift [mm]",
+        );
+        let pts = (0..16)
+            .map(|k| {
+                let noise = if k % 3 == 0 { 6e-11 } else { -4e-11 };
+                (378.178 - 10.0 * f64::from(k), 9.0 + noise)
+            })
+            .collect();
+        c.series.push(Series::line("HVVT-OD-01", pts));
+        c
+    }
+
+    #[test]
+    fn constant_lift_shows_one_label_and_a_subtitle() {
+        let svg = render_svg(&constant_lift_chart(), 900, 560).expect("render");
+        maybe_save("constant_lift", &svg);
+        let ts = check_texts(&svg, 900.0, 560.0);
+        let nines: Vec<&TextEl> = ts.iter().filter(|t| t.text.starts_with("9.0")).collect();
+        assert_eq!(nines.len(), 1, "{nines:?}");
+        assert_eq!(nines[0].text, "9.000");
+        assert!(
+            ts.iter().any(|t| t.text == "(constant 9.000 mm)"),
+            "{:?}",
+            ts.iter().map(|t| &t.text).collect::<Vec<_>>()
+        );
+        assert!(!svg.contains("9.00000"));
+        // The line does not drop: all its points lie on one pixel row.
+        let body = &svg[svg.find("<g class=\"series\"").expect("series")..];
+        let poly = &body[body.find("points=\"").expect("polyline") + 8..];
+        let poly = &poly[..poly.find('"').expect("end")];
+        let rows: Vec<&str> = poly
+            .split_whitespace()
+            .map(|p| p.split(',').nth(1).expect("y"))
+            .collect();
+        assert!(
+            rows.len() >= 2 && rows.iter().all(|r| *r == rows[0]),
+            "{poly}"
+        );
+    }
+
+    #[test]
+    fn constant_x_with_markers_and_both_constant() {
+        // Closing acceleration against maximum lift: x constant, y constant too.
+        let mut c = Chart::new(
+            "Closing acceleration against maximum lift",
+            "maximum valve lift [mm]",
+            "closing acceleration [mm/rad²]",
+        );
+        let pts = (0..16)
+            .map(|k| (9.0 + 1e-11 * f64::from(k % 2), -25.9 - 1e-12 * f64::from(k)))
+            .collect();
+        c.series.push(Series::markers("HVVT-OD-01", pts));
+        let svg = render_svg(&c, 900, 560).expect("render");
+        maybe_save("constant_both", &svg);
+        let ts = check_texts(&svg, 900.0, 560.0);
+        let texts: Vec<&str> = ts.iter().map(|t| t.text.as_str()).collect();
+        assert!(
+            texts.contains(&"(x constant 9.000 mm; y constant -25.900 mm/rad²)"),
+            "{texts:?}"
+        );
+        assert_eq!(texts.iter().filter(|t| **t == "9.000").count(), 1);
+        assert_eq!(texts.iter().filter(|t| **t == "-25.900").count(), 1);
+        // All 16 markers on one spot.
+        let circles: Vec<(String, String)> = svg
+            .split("<circle")
+            .skip(1)
+            .map(|c| (attr(c, "cx").expect("cx"), attr(c, "cy").expect("cy")))
+            .collect();
+        assert!(circles.len() >= 16);
+        assert!(circles[..16].iter().all(|c| *c == circles[0]));
+    }
+
+    #[test]
+    fn zero_lift_one_point_one_phase_and_empty() {
+        let cases: Vec<(&str, Chart)> = vec![
+            ("zero_lift", {
+                let mut c = Chart::new(
+                    "Valve lift, phase 150°",
+                    "cam angle [deg]",
+                    "valve lift [mm]",
+                );
+                c.series.push(Series::line(
+                    "φ = 150°",
+                    (0..=360).map(|i| (f64::from(i), 0.0)).collect(),
+                ));
+                c
+            }),
+            ("one_point", {
+                let mut c = Chart::new("One point", "duration [degCA]", "maximum valve lift [mm]");
+                c.series
+                    .push(Series::line("φ = 105°", vec![(298.178, 9.0)]));
+                c
+            }),
+            ("one_phase", {
+                let mut c = Chart::new("One phase", "cam angle [deg]", "valve lift [mm]");
+                c.series.push(Series::line(
+                    "φ = 105°",
+                    (0..=360)
+                        .map(|i| {
+                            let x = f64::from(i);
+                            (x, 9.0 * (x.to_radians()).sin().max(0.0))
+                        })
+                        .collect(),
+                ));
+                c
+            }),
+            ("empty_series", {
+                let mut c = Chart::new("No data", "cam angle [deg]", "valve lift [mm]");
+                c.series.push(Series::line("φ = 150°", vec![]));
+                c.series
+                    .push(Series::line("φ = 160°", vec![(f64::NAN, 1.0)]));
+                c
+            }),
+        ];
+        for (name, chart) in cases {
+            let svg = render_svg(&chart, 900, 560).expect(name);
+            maybe_save(name, &svg);
+            tests::check_balanced(&svg);
+            let ts = check_texts(&svg, 900.0, 560.0);
+            let texts: Vec<&str> = ts.iter().map(|t| t.text.as_str()).collect();
+            match name {
+                "zero_lift" => {
+                    assert!(texts.contains(&"(constant 0 mm)"), "{texts:?}");
+                    assert_eq!(texts.iter().filter(|t| **t == "0").count(), 2, "{texts:?}");
+                }
+                "one_point" => {
+                    assert!(
+                        texts.contains(&"(x constant 298.178 degCA; y constant 9.000 mm)"),
+                        "{texts:?}"
+                    );
+                    // The single point is drawn (as a marker), not dropped.
+                    let group = &svg[svg.find("<g class=\"series\"").expect("g")..];
+                    assert!(group[..group.find("</g>").expect("end")].contains("<circle"));
+                }
+                "one_phase" => {
+                    assert!(!texts.iter().any(|t| t.contains("constant")), "{texts:?}");
+                    assert!(texts.contains(&"φ = 105°"));
+                }
+                _ => {
+                    assert!(texts.contains(&"φ = 150° (no data)"), "{texts:?}");
+                    assert!(texts.contains(&"φ = 160° (no data)"), "{texts:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn long_titles_wrap_and_one_font_size() {
+        let mut c = family_chart_long_title();
+        let svg = render_svg(&c, 600, 400).expect("render");
+        maybe_save("long_title", &svg);
+        let ts = check_texts(&svg, 600.0, 400.0);
+        let titles: Vec<&TextEl> = ts.iter().filter(|t| is_size(t, TITLE_FONT_PX)).collect();
+        assert_eq!(titles.len(), 2, "{titles:?}");
+        for t in &titles {
+            let (a, b) = extent(t);
+            assert!(b - a < 600.0 - 24.0 + 1e-9, "{t:?}");
+        }
+        // Every chart uses the same sizes: title, tick, axis and legend fonts only.
+        c.title = "Short".into();
+        for svg in [svg, render_svg(&c, 900, 560).expect("short")] {
+            for t in texts(&svg) {
+                assert!(
+                    [
+                        TITLE_FONT_PX,
+                        SUBTITLE_FONT_PX,
+                        TICK_FONT_PX,
+                        AXIS_FONT_PX,
+                        LEGEND_FONT_PX
+                    ]
+                    .iter()
+                    .any(|&s| is_size(&t, s)),
+                    "{t:?}"
+                );
+            }
+        }
+    }
+
+    fn family_chart_long_title() -> Chart {
+        let mut c = tests::family_chart();
+        c.title = "Working-curve comb: the rocker roller's contact normals along the working \
+                   curve of the intermediate lever, every 5 degrees of cam angle, reference design"
+            .into();
+        c.series[0].name =
+            "a legend name far too long for the legend strip of a small chart".into();
+        c
+    }
+
+    #[test]
+    fn label_numbers_without_noise() {
+        assert_eq!(label_number(105.00000000000001), "105");
+        assert_eq!(label_number(0.1 + 0.2), "0.3");
+        assert_eq!(label_number(2.5), "2.5");
+        assert_eq!(label_number(-0.0), "0");
+        assert_eq!(label_number(1e-7), "0.0000001");
+        assert_eq!(label_number(-25.9), "-25.9");
+        assert_eq!(label_number(65.0 + 8.0 * 5.0), "105");
+        assert_eq!(label_number(378.17800000000005), "378.178");
+        assert_eq!(label_number(f64::NAN), "NaN");
+        assert_eq!(constant_label(9.0 - 6e-11), "9.000");
+        assert_eq!(constant_label(0.000123456), "0.0001235");
+        assert_eq!(constant_label(378.178), "378.178");
+        assert_eq!(unit_of("valve lift [mm]"), Some("mm"));
+        assert_eq!(unit_of("ratio"), None);
     }
 }
