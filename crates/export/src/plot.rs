@@ -246,9 +246,10 @@ pub const AXIS_FONT_PX: u32 = 16;
 /// Legend font size, px.
 pub const LEGEND_FONT_PX: u32 = 14;
 
-/// Estimated advance of one character as a multiple of the font size: an upper bound for the
-/// sans-serif fonts browsers fall back to (DejaVu Sans, the widest common one, averages 0.55 em
-/// on mixed text), used to wrap titles and cut legend names so that they fit.
+/// Estimated advance of one character as a multiple of the nominal font size, used to wrap
+/// titles and cut legend names so that they fit. plotters writes `font-size` as the nominal
+/// size / 1.24, so this is 0.744 em of the size the browser uses; measured in headless Chromium
+/// (Debian's fonts) on the test charts, the widest text came to 0.92 of this estimate.
 pub const CHAR_WIDTH_EM: f64 = 0.6;
 
 /// Relative resolution below which an axis's data span counts as no span: `span ≤ 1e-7 ×
@@ -1371,7 +1372,14 @@ mod degenerate {
             let open_end = rest[at..].find('>').expect("tag") + at;
             let tag = &rest[at..open_end];
             let close = rest[open_end..].find("</text>").expect("close") + open_end;
-            let text = rest[open_end + 1..close].trim().to_string();
+            let text = rest[open_end + 1..close]
+                .trim()
+                .replace("&apos;", "'")
+                .replace("&#39;", "'")
+                .replace("&quot;", "\"")
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&amp;", "&");
             let num = |n: &str| {
                 attr(tag, n)
                     .and_then(|v| v.parse().ok())
@@ -1393,9 +1401,9 @@ mod degenerate {
     }
 
     /// Extent along the text's run (horizontal, or vertical for the rotated y description)
-    /// by the width estimate the layout uses, applied to the written font size.
+    /// by the width estimate the layout uses, at the nominal size (written × 1.24).
     fn extent(t: &TextEl) -> (f64, f64) {
-        let w = CHAR_WIDTH_EM * t.size * t.text.chars().count() as f64;
+        let w = CHAR_WIDTH_EM * t.size * 1.24 * t.text.chars().count() as f64;
         let at = if t.rotated { t.y } else { t.x };
         match t.anchor.as_str() {
             "middle" => (at - 0.5 * w, at + 0.5 * w),
