@@ -7,6 +7,7 @@
 use hvvt::spec::Loaded;
 use hvvt_export::design_files::{drawings, DrawingSettings};
 use hvvt_export::dxf::{DxfOptions, DxfVersion};
+use hvvt_export::part::Keyway;
 use hvvt_export::table::Outputs;
 use std::path::PathBuf;
 
@@ -33,6 +34,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         point_spacing: None,
         cam_bore: Some(17.0),
         eccentric_bore: Some(17.0),
+        // DIN 6885-1 from the bore: 5 × 2.3 mm for a 17 mm shaft.
+        cam_keyway: Keyway::Din6885,
+        eccentric_keyway: Keyway::Din6885,
         lever_bore: loaded.spec.lever.axle_bore_diameter,
     };
     let parts = drawings(&design, &settings)?;

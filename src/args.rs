@@ -56,14 +56,15 @@ pub enum Command {
         /// Output directory of the DXF files.
         #[arg(long)]
         dxf: PathBuf,
-        /// DXF version: r12 (LINE/ARC/CIRCLE, the default) or r2000 ($INSUNITS = 4).
+        /// DXF version: r12 (LINE/ARC/CIRCLE, the default) or r2000; both state millimetres
+        /// ($INSUNITS = 4, $MEASUREMENT = 1).
         #[arg(long)]
         format: Option<String>,
         /// Arc-fit tolerance in mm (default: the spec's, 0.0005).
         #[arg(long)]
         tolerance: Option<f64>,
         /// R2000 only: write each path as one LWPOLYLINE with bulges.
-        #[arg(long)]
+        #[arg(long, long_help = hvvt_export::dxf::POLYLINES_HELP)]
         polylines: bool,
         /// Also write each contour as points exactly on it at this chord spacing, mm
         /// (`cam_points.csv`, `eccentric_points.csv`, `working_curve_points.csv`).

@@ -5,6 +5,7 @@ use crate::error::AppError;
 use crate::spec::Loaded;
 use hvvt_export::design_files::DrawingSettings;
 use hvvt_export::dxf::{DxfOptions, DxfVersion};
+use hvvt_export::part::Keyway;
 use hvvt_kinematics::RunOptions;
 
 /// Resolved simulation settings.
@@ -88,7 +89,12 @@ fn range(a: f64, b: f64, step: f64) -> Result<Vec<f64>, String> {
     if n > 10_000 {
         return Err(format!("{} phases are too many", n + 1));
     }
-    Ok((0..=n).map(|k| a + k as f64 * step).collect())
+    let mut v: Vec<f64> = (0..=n).map(|k| a + k as f64 * step).collect();
+    // An end off the step grid is still evaluated: the last step is shortened.
+    if b - v[n] > 1e-9 * step.max(1.0) {
+        v.push(b);
+    }
+    Ok(v)
 }
 
 /// `60`, `60:140` (step 1°) or `60:140:10`.
@@ -157,7 +163,23 @@ pub fn drawing_settings(
                 .into(),
         ));
     }
+    let cam = &loaded.spec.cam;
+    let ecc = &loaded.spec.eccentric;
     Ok(DrawingSettings {
+        cam_keyway: keyway(
+            loaded,
+            "cam",
+            cam.keyway.as_deref(),
+            cam.keyway_width,
+            cam.keyway_depth,
+        )?,
+        eccentric_keyway: keyway(
+            loaded,
+            "eccentric",
+            ecc.keyway.as_deref(),
+            ecc.keyway_width,
+            ecc.keyway_depth,
+        )?,
         design_id: loaded.design_id(),
         dxf: DxfOptions { version, polylines },
         tolerance,
@@ -166,6 +188,55 @@ pub fn drawing_settings(
         eccentric_bore: loaded.spec.eccentric.bore_diameter,
         lever_bore: loaded.spec.lever.axle_bore_diameter,
     })
+}
+
+/// A disc's hub keyway from `<disc>.keyway`, `keyway_width` and `keyway_depth`: the DIN 6885-1
+/// table by default, `"none"` for a plain bore, explicit dimensions when both are given.
+fn keyway(
+    loaded: &Loaded,
+    disc: &str,
+    kind: Option<&str>,
+    width: Option<f64>,
+    depth: Option<f64>,
+) -> Result<Keyway, AppError> {
+    let field = |f: &str| format!("{disc}.{f}");
+    let positive = |f: &str, v: f64| -> Result<f64, AppError> {
+        if v.is_finite() && v > 0.0 && v <= 100.0 {
+            Ok(v)
+        } else {
+            Err(AppError::from(loaded.error(
+                &field(f),
+                format!("{v} mm must be a positive length up to 100 mm"),
+            )))
+        }
+    };
+    match (kind.map(str::trim), width, depth) {
+        (None | Some("din6885"), None, None) => Ok(Keyway::Din6885),
+        (Some("none"), None, None) => Ok(Keyway::None),
+        (None | Some("explicit"), Some(w), Some(d)) => Ok(Keyway::Explicit {
+            width_mm: positive("keyway_width", w)?,
+            depth_mm: positive("keyway_depth", d)?,
+        }),
+        (None | Some("explicit"), Some(_), None) => Err(AppError::from(loaded.error(
+            &field("keyway_width"),
+            "given without keyway_depth (the hub depth t2, mm)",
+        ))),
+        (None | Some("explicit"), None, Some(_)) => Err(AppError::from(
+            loaded.error(&field("keyway_depth"), "given without keyway_width (mm)"),
+        )),
+        (Some("explicit"), None, None) => Err(AppError::from(loaded.error(
+            &field("keyway"),
+            "\"explicit\" needs keyway_width and keyway_depth, mm",
+        ))),
+        (Some(k @ ("din6885" | "none")), _, _) => Err(AppError::from(loaded.error(
+            &field("keyway"),
+            format!("\"{k}\" takes no keyway_width or keyway_depth (give them alone)"),
+        ))),
+        (Some(other), _, _) => Err(AppError::from(loaded.error(
+            &field("keyway"),
+            format!("unknown keyway \"{other}\" (use \"din6885\", \"none\" or \"explicit\")"),
+        ))),
+    }
 }
 
 #[cfg(test)]
@@ -178,6 +249,12 @@ mod tests {
         assert_eq!(parse_phases("60:140:40").unwrap(), vec![60.0, 100.0, 140.0]);
         assert_eq!(parse_phases("-10:-8").unwrap(), vec![-10.0, -9.0, -8.0]);
         assert!(parse_phases("60:50").is_err());
+        // The end is evaluated even off the step grid.
+        assert_eq!(parse_phases("43:53:5").unwrap(), vec![43.0, 48.0, 53.0]);
+        assert_eq!(
+            parse_phases("43:54.5:5").unwrap(),
+            vec![43.0, 48.0, 53.0, 54.5]
+        );
         assert!(parse_phases("sixty").is_err());
     }
 }

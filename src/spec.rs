@@ -188,6 +188,11 @@ pub struct DiskSpec {
     pub max_lift: Option<f64>,
     pub roller_radius: f64,
     pub bore_diameter: Option<f64>,
+    /// Hub keyway: "din6885" (default, from the bore), "none", or "explicit" with
+    /// `keyway_width` and `keyway_depth` (hub depth t2), mm.
+    pub keyway: Option<String>,
+    pub keyway_width: Option<f64>,
+    pub keyway_depth: Option<f64>,
     pub lift: LiftSpec,
 }
 
@@ -202,6 +207,9 @@ pub struct EccentricSpec {
     pub sense: SenseSpec,
     pub roller_radius: f64,
     pub bore_diameter: Option<f64>,
+    pub keyway: Option<String>,
+    pub keyway_width: Option<f64>,
+    pub keyway_depth: Option<f64>,
     // Rotating.
     pub base_radius: Option<f64>,
     pub max_lift: Option<f64>,

@@ -38,11 +38,17 @@ fn report_is_written_and_renders() {
     assert!(!text.contains("src=\"http"), "the report must load nothing");
     assert!(text.matches("class=\"hvvt-plot\"").count() >= 10);
     if !Path::new("/usr/bin/chromium").exists() {
+        // A check that cannot run fails in CI; elsewhere it says so on the terminal (the raw
+        // stderr, which the test harness does not capture).
         assert!(
-            std::env::var_os("HVVT_REQUIRE_BROWSER").is_none(),
-            "HVVT_REQUIRE_BROWSER is set but /usr/bin/chromium is missing"
+            std::env::var_os("HVVT_REQUIRE_BROWSER").is_none() && std::env::var_os("CI").is_none(),
+            "CI (or HVVT_REQUIRE_BROWSER) is set but /usr/bin/chromium is missing"
         );
-        println!("note: /usr/bin/chromium not found; skipping the browser check of the report");
+        use std::io::Write as _;
+        let _ = writeln!(
+            std::io::stderr(),
+            "note: browser check of the report skipped: /usr/bin/chromium not found (apt-get install chromium)"
+        );
         return;
     }
     let check = std::process::Command::new("python3")

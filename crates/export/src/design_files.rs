@@ -3,7 +3,7 @@
 //! contents; writing them (all or nothing) is [`crate::table::Outputs`]'s.
 
 use crate::dxf::DxfOptions;
-use crate::part::{cam_disc, lever, Keyway, PartNotes, Rotation};
+use crate::part::{cam_disc, lever, lift_note, Keyway, PartNotes, Rotation};
 use crate::svg::to_svg;
 use crate::table::{to_json, Table};
 use crate::ExportError;
@@ -28,6 +28,10 @@ pub struct DrawingSettings {
     pub cam_bore: Option<f64>,
     /// Bore of the eccentric disc, mm (`eccentric.bore_diameter`; required).
     pub eccentric_bore: Option<f64>,
+    /// Hub keyway of the cam disc.
+    pub cam_keyway: Keyway,
+    /// Hub keyway of the eccentric disc.
+    pub eccentric_keyway: Keyway,
     /// Bore of the lever's roller axles, mm.
     pub lever_bore: f64,
 }
@@ -314,11 +318,18 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     let mut lines = Vec::new();
     let tol = opts.tolerance;
-    for (p, bore, field, name) in [
-        (&design.cam, opts.cam_bore, "cam.bore_diameter", "cam"),
+    for (p, bore, keyway, field, name) in [
+        (
+            &design.cam,
+            opts.cam_bore,
+            opts.cam_keyway,
+            "cam.bore_diameter",
+            "cam",
+        ),
         (
             &design.eccentric,
             opts.eccentric_bore,
+            opts.eccentric_keyway,
             "eccentric.bore_diameter",
             "eccentric",
         ),
@@ -343,11 +354,9 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
             }
         };
         // Angle zero of the lift curve: where the roller sits at disk angle 0, seen from the shaft
-        // (a static eccentric: its high point, the offset direction at control angle 0).
+        // (a static eccentric: its high point, the offset direction at control angle 0). The
+        // drawing states it once, from the keyway datum (`part::lift_zero_note`).
         let zero = p.samples[0].psi;
-        let keyway_to_zero = (zero - std::f64::consts::FRAC_PI_2)
-            .to_degrees()
-            .rem_euclid(360.0);
         let extra = match &stat {
             Some(se) => vec![
                 format!(
@@ -355,19 +364,14 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
                     se.radius,
                     se.eccentricity()
                 ),
-                format!(
-                    "HIGH POINT (CONTROL ANGLE 0 = FULL LIFT) AT {keyway_to_zero:.4} DEG CCW FROM THE KEYWAY CENTRELINE"
-                ),
-                format!("ROLLER RADIUS {} MM", p.roller_radius),
+                "HIGH POINT (CONTROL ANGLE 0 = FULL LIFT) AT THE LIFT-ZERO MARK".to_string(),
+                lift_note(p.roller_radius, 2.0 * se.eccentricity(), None),
             ],
-            None => vec![
-                format!("LIFT CURVE ZERO AT {keyway_to_zero:.4} DEG CCW FROM THE KEYWAY CENTRELINE"),
-                format!(
-                    "ROLLER RADIUS {} MM, MAX LIFT {:.6} MM",
-                    p.roller_radius,
-                    p.samples.iter().map(|s| s.lift).fold(0.0, f64::max)
-                ),
-            ],
+            None => vec![lift_note(
+                p.roller_radius,
+                p.samples.iter().map(|s| s.lift).fold(0.0, f64::max),
+                Some(design.layout.valve_max_lift),
+            )],
         };
         let notes = PartNotes {
             part: format!("{name} disc"),
@@ -382,7 +386,7 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
         let drawing = cam_disc(
             &path,
             bore,
-            Keyway::Din6885,
+            keyway,
             std::f64::consts::FRAC_PI_2,
             zero,
             &notes,

@@ -4,7 +4,7 @@
 //! Figure 13, pressure angles and zero-lift integrity.
 
 use crate::checks;
-use crate::plot::{render_svg, Chart, LimitLine, Series};
+use crate::plot::{label_number, render_svg, Chart, LimitLine, Series};
 use crate::report::{Block, Report, Section};
 use crate::summary::summary_table;
 use crate::ExportError;
@@ -66,8 +66,9 @@ fn plot(name: &str, chart: &Chart) -> Result<Figure, ExportError> {
     })
 }
 
+/// A legend label from the angle as the user typed it (105, not 105.00000000000001).
 fn phase_name(phase_deg: f64) -> String {
-    format!("φ = {phase_deg}°")
+    format!("φ = {}°", label_number(phase_deg))
 }
 
 /// The report of an evaluated design: the check table, the layout drawn to scale, the contours
@@ -128,7 +129,7 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
     let (draw_phase, draw_theta) = ev.runs.get(mid).map_or((0.0, 0.0), |r| {
         (r.phase, r.summary.max_lift_at_deg.to_radians())
     });
-    let layout_svg = layout_drawing(ev, draw_phase, draw_theta);
+    let (layout_svg, layout_state) = layout_drawing(ev, draw_phase, draw_theta);
     figures.push(Figure {
         name: "layout".into(),
         svg: layout_svg.clone(),
@@ -139,9 +140,12 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         heading: "Layout".into(),
         blocks: vec![
             Block::Paragraph(format!(
-                "To scale (millimetres, head frame, y up) at phase {:.1}° and cam angle {:.1}° (maximum lift of that phase): cam (blue) and eccentric (orange) contours, rollers, the lever (grey) through the cam- and eccentric-roller axles and along its working curve, the rocker (green) with roller and pad, the guide circle of G (dashed).",
+                "To scale (millimetres, head frame, y up) at {} {:.1}° and cam angle {:.1}° (maximum lift of that {}){}: cam (blue) and eccentric (orange) contours, rollers, the lever (grey) through the cam- and eccentric-roller axles and along its working curve, the rocker (green) with roller and pad, the guide circle of G (dashed).",
+                ev.swept().noun(),
                 draw_phase.to_degrees(),
-                draw_theta.to_degrees()
+                draw_theta.to_degrees(),
+                ev.swept().noun(),
+                layout_state
             )),
             Block::Svg(layout_svg),
         ],
@@ -411,12 +415,28 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         ],
     });
     figures.push(f);
-    report.sections.push(Section {
-        heading: "Not checked".into(),
-        blocks: vec![Block::Paragraph(
-            "Clearance between the disks and the lever and rocker bodies is not checked: the spec gives no part outlines.".into(),
-        )],
-    });
+    let cleared: Vec<&str> = ev
+        .rows
+        .iter()
+        .filter_map(|r| r.name.strip_prefix("clearance."))
+        .collect();
+    let not_checked = match (
+        cleared.iter().any(|c| c.ends_with("_lever")),
+        cleared.iter().any(|c| c.ends_with("_rocker")),
+    ) {
+        (true, true) => None,
+        (true, false) => Some("the rocker body: the spec gives no rocker.outline"),
+        (false, true) => Some("the lever body: the spec gives no lever.outline"),
+        (false, false) => Some("the lever and rocker bodies: the spec gives no part outlines"),
+    };
+    if let Some(what) = not_checked {
+        report.sections.push(Section {
+            heading: "Not checked".into(),
+            blocks: vec![Block::Paragraph(format!(
+                "Clearance between the disks and {what}."
+            ))],
+        });
+    }
     Ok(DesignReport {
         html: report.to_html(),
         figures,
@@ -472,8 +492,10 @@ fn label(p: Point, text: &str, size: f64) -> String {
     )
 }
 
-/// The mechanism to scale at cam angle `theta` and phase `phase` (radians).
-fn layout_drawing(ev: &Evaluation, phase: f64, theta: f64) -> String {
+/// The mechanism to scale at cam angle `theta` and phase `phase` (radians), and the state shown
+/// in words for the caption (kept off the drawing, where it would cross the parts).
+fn layout_drawing(ev: &Evaluation, phase: f64, theta: f64) -> (String, String) {
+    let mut caption = String::new();
     let mech = &ev.mech;
     let l = &mech.layout;
     let d = &ev.design;
@@ -571,17 +593,12 @@ fn layout_drawing(ev: &Evaluation, phase: f64, theta: f64) -> String {
             labels += &label(s.p1 + Vec2::new(1.5, 1.5), "P1 = G", 3.0);
             labels += &label(s.p2 + Vec2::new(1.5, 1.5), "P2", 3.0);
             labels += &label(p3 + Vec2::new(1.5, 1.5), "P3", 3.0);
-            labels += &label(
-                l.rocker.pivot + Vec2::new(-10.0, -12.0),
-                &format!(
-                    "valve lift {:.3} mm, rocker {:.2}°",
-                    s.contact.lift,
-                    Rot::angle(rot).to_degrees()
-                ),
-                3.0,
+            caption = format!(
+                ", valve lift {:.3} mm, rocker turned {:.2}°",
+                s.contact.lift,
+                Rot::angle(rot).to_degrees()
             );
             all.extend([q + Vec2::new(0.0, -l.rocker.pad_radius), tip + u * 25.0]);
-            all.extend([l.rocker.pivot + Vec2::new(-12.0, -14.0)]);
         }
         None => {
             labels += &label(l.cam.center, "the mechanism could not be solved here", 3.0);
@@ -592,7 +609,7 @@ fn layout_drawing(ev: &Evaluation, phase: f64, theta: f64) -> String {
         l.guide.center - Vec2::new(l.guide.radius, l.guide.radius),
         l.rocker.pivot,
     ]);
-    svg_frame(&all, "hvvt-layout", 800, &body, &labels)
+    (svg_frame(&all, "hvvt-layout", 800, &body, &labels), caption)
 }
 
 /// A part's contour with its curvature comb, in the part frame.
@@ -648,15 +665,15 @@ fn comb_drawing(c: &ContourCurvature) -> String {
     all.extend(tips);
     let top = all.iter().fold(f64::MIN, |m, p| m.max(p.y));
     let left = all.iter().fold(f64::MAX, |m, p| m.min(p.x));
-    let fs = 0.035 * size;
-    let labels = label(
-        Point::new(left, top + 0.5 * fs),
-        &format!(
-            "{}: min convex contour radius {min_convex}, min concave {min_concave}",
-            c.part
-        ),
-        fs,
-    );
-    all.push(Point::new(left, top + 1.5 * fs));
+    // About 14 px in the 600 px figure, as the plots' tick labels; two lines so that the
+    // longest (the working curve's) fits the width.
+    let fs = 0.025 * size;
+    let labels = label(Point::new(left, top + 2.0 * fs), c.part, fs)
+        + &label(
+            Point::new(left, top + 0.7 * fs),
+            &format!("min convex contour radius {min_convex}, min concave {min_concave}"),
+            fs,
+        );
+    all.push(Point::new(left, top + 3.0 * fs));
     svg_frame(&all, "hvvt-comb", 600, &body, &labels)
 }
