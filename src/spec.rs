@@ -9,7 +9,9 @@
 use hvvt_geometry::{Point, Vec2};
 use hvvt_synthesis::law::{AccelerationLaw, EndJerk, Law};
 use hvvt_synthesis::lift::{LiftCurve, Segment};
-use hvvt_synthesis::{DesignInput, Disk, LayoutInput, Rocker, Sense, SynthesisError, Transfer};
+use hvvt_synthesis::{
+    DesignInput, Disk, LayoutInput, Rocker, Sense, SynthesisError, Transfer, TransferTable,
+};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -238,6 +240,7 @@ pub struct WorkingSpec {
     #[serde(default = "default_transfer")]
     pub transfer: String,
     pub ramp: Option<f64>,
+    pub table: Option<Vec<[f64; 2]>>,
     #[serde(default = "default_working_intervals")]
     pub intervals: usize,
 }
@@ -247,6 +250,7 @@ impl Default for WorkingSpec {
         WorkingSpec {
             transfer: default_transfer(),
             ramp: None,
+            table: None,
             intervals: default_working_intervals(),
         }
     }
@@ -513,28 +517,50 @@ impl Loaded {
         let max_lift = s.cam.max_lift.ok_or_else(|| {
             self.error("cam.max_lift", "missing: the cam's maximum lift H1 in mm")
         })?;
-        let transfer = match s.working_curve.transfer.as_str() {
-            "linear" => {
-                if s.working_curve.ramp.is_some() {
-                    return Err(self.error(
-                        "working_curve.ramp",
-                        "given, but working_curve.transfer is \"linear\"; set transfer = \"ramp\"",
-                    ));
-                }
-                Transfer::Linear
-            }
-            "ramp" => Transfer::Ramp {
-                u_r: s.working_curve.ramp.ok_or_else(|| {
+        let w = &s.working_curve;
+        let name = w.transfer.as_str();
+        if w.ramp.is_some() && !matches!(name, "ramp" | "cubic-ramp") {
+            return Err(self.error(
+                "working_curve.ramp",
+                format!("given, but working_curve.transfer is \"{name}\"; set transfer = \"ramp\""),
+            ));
+        }
+        if w.table.is_some() && name != "table" {
+            return Err(self.error(
+                "working_curve.table",
+                format!(
+                    "given, but working_curve.transfer is \"{name}\"; set transfer = \"table\""
+                ),
+            ));
+        }
+        let ramp = || {
+            w.ramp.ok_or_else(|| {
+                self.error(
+                    "working_curve.ramp",
+                    "missing: the ramp's share of the cam lift, in (0, 1)",
+                )
+            })
+        };
+        let transfer = match name {
+            "linear" => Transfer::Linear,
+            "ramp" => Transfer::Ramp { u_r: ramp()? },
+            "cubic-ramp" => Transfer::CubicRamp { u_r: ramp()? },
+            "table" => {
+                let pts = w.table.as_ref().ok_or_else(|| {
                     self.error(
-                        "working_curve.ramp",
-                        "missing: the ramp's share of the cam lift, in (0, 1)",
+                        "working_curve.table",
+                        "missing: the points [u, T(u)] of the transfer law, from [0, 0] to [1, 1]",
                     )
-                })?,
-            },
+                })?;
+                let pts: Vec<(f64, f64)> = pts.iter().map(|p| (p[0], p[1])).collect();
+                Transfer::Table(std::sync::Arc::new(
+                    TransferTable::new(&pts).map_err(|e| self.synthesis_error(&e))?,
+                ))
+            }
             other => {
                 return Err(self.error(
                     "working_curve.transfer",
-                    format!("unknown transfer law \"{other}\" (use \"linear\" or \"ramp\")"),
+                    format!("unknown transfer law \"{other}\" (use \"linear\", \"ramp\", \"cubic-ramp\" or \"table\")"),
                 ))
             }
         };

@@ -296,7 +296,7 @@ impl Layout {
                 "must be a non-zero vector",
             ));
         }
-        if let Transfer::Ramp { u_r } = i.transfer {
+        if let Some(u_r) = i.transfer.ramp_share() {
             if !(u_r > 0.0 && u_r < 1.0) {
                 return Err(SynthesisError::layout(
                     "working_curve.ramp",
@@ -387,7 +387,7 @@ impl Layout {
             rocker: i.rocker,
             valve_direction: i.valve_direction * (1.0 / ulen),
             valve_max_lift: i.valve_max_lift,
-            transfer: i.transfer,
+            transfer: i.transfer.clone(),
             static_eccentric: stat,
         };
         // The rocker must be able to reach V_max.

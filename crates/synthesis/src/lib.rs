@@ -22,5 +22,5 @@ pub use design::{Design, DesignInput};
 pub use disk::{lift_at, synthesize_cam, synthesize_eccentric, DiskProfile, PitchSample, Which};
 pub use error::SynthesisError;
 pub use layout::{Derivation, Disk, Layout, LayoutInput, Rocker, Sense, LAYOUT_TOLERANCE};
-pub use transfer::Transfer;
+pub use transfer::{Transfer, TransferTable};
 pub use working::{RockerContact, WorkingContour, WorkingCurve};
