@@ -12,10 +12,16 @@
 
 pub mod analysis;
 mod error;
+pub mod events;
 mod run;
+pub mod timing;
+pub mod windows;
 
 pub use error::KinematicsError;
+pub use events::{find_events, Event};
 pub use run::{Run, RunOptions, Summary};
+pub use timing::{EngineTiming, Side, Stroke};
+pub use windows::{phase_windows, EventWindow, MainWindow, PhaseWindows, WindowOptions};
 
 use hvvt_geometry::{roots, Circle, GeometryError, Point, PolarCurve, Rigid, Rot, Vec2};
 use hvvt_synthesis::{Layout, RockerContact, WorkingCurve};

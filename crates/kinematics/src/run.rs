@@ -1,5 +1,6 @@
 //! A simulated revolution at one phase, and its summary figures.
 
+use crate::events::{find_events, Event};
 use crate::{Hint, KinematicsError, Mechanism};
 use std::f64::consts::TAU;
 
@@ -66,8 +67,12 @@ pub struct Run {
     pub acceleration: Vec<f64>,
     /// d³v/dθ³, mm/rad³.
     pub jerk: Vec<f64>,
-    /// Figures of the run.
+    /// Figures of the run (as one event: maximum over the revolution, time above the
+    /// threshold summed; kept for the single-event tables).
     pub summary: Summary,
+    /// The events of the run ([`crate::events::find_events`]): each interval above the
+    /// threshold with its own maximum, opening, closing, duration and extremes.
+    pub events: Vec<Event>,
 }
 
 impl Run {
@@ -129,6 +134,7 @@ impl Run {
         let shift = if mech.is_static() { 0.0 } else { phase };
         let mut summary = summarize(shift, h, &lift, &acceleration, opts);
         summary.phase_deg = phase.to_degrees();
+        let events = find_events(&lift, &acceleration, &jerk, opts.threshold);
         Ok(Run {
             phase,
             cam_angle,
@@ -137,6 +143,7 @@ impl Run {
             acceleration,
             jerk,
             summary,
+            events,
         })
     }
 

@@ -1,0 +1,284 @@
+//! The events of a run: the intervals of one revolution where the valve lift exceeds the
+//! threshold, separated by closed intervals, each with its own figures.
+//!
+//! Conventions: cam angles in degrees of this shaft in its own sense, in `[0°, 360°)`; an event
+//! may wrap through 0° (its closing angle is then smaller than its opening angle); durations in
+//! crank degrees (2 × cam degrees). No duration spans a closed interval.
+
+/// Lift below which a sample counts as seated when an event's flanks are traced down from the
+/// threshold to zero lift, mm (the forward solve puts the roller on the zero-lift arc exactly,
+/// lift 0; 1e-9 mm absorbs rounding in the lift of a roller just past the transition).
+pub const SEATED_LIFT: f64 = 1e-9;
+
+/// One valve event: a maximal interval of the revolution with lift above the threshold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Event {
+    /// Cam angle where the lift rises through the threshold, degrees in `[0, 360)`, linear
+    /// interpolation between the two samples that bracket it (as the duration of
+    /// [`crate::Summary`]). For an event that never closes ([`Event::closes`] false): 0.
+    pub opening_deg: f64,
+    /// Cam angle where the lift falls through the threshold, degrees in `[0, 360)`; smaller
+    /// than `opening_deg` when the event wraps through 0°. For an event that never closes: 360.
+    pub closing_deg: f64,
+    /// Duration above the threshold, crank degrees: `2·((closing − opening) mod 360°)`.
+    pub duration_degca: f64,
+    /// Largest lift of the event, mm (the largest sample).
+    pub max_lift: f64,
+    /// Cam angle of that sample, degrees.
+    pub max_lift_at_deg: f64,
+    /// Largest acceleration over the event's whole lifted interval — from the sample where the
+    /// lift leaves zero (≤ [`SEATED_LIFT`]) before the opening to the one where it is back at
+    /// zero after the closing (or to the neighbouring event's above-threshold samples, when the
+    /// lift does not return to zero between them) — mm/rad². The flanks below the threshold
+    /// belong to the event: that is where the valve seats.
+    pub acc_max: f64,
+    /// Smallest (most negative) acceleration over the same interval, mm/rad².
+    pub acc_min: f64,
+    /// Largest |jerk| over the same interval, mm/rad³.
+    pub jerk_max: f64,
+    /// Cam angles (degrees) of the first and last samples of that lifted interval.
+    pub lifted_deg: (f64, f64),
+    /// False when the lift never falls to the threshold over the revolution (one event, no
+    /// opening or closing).
+    pub closes: bool,
+}
+
+impl Event {
+    /// Whether cam angle `deg` (any value; taken mod 360°) lies within the event's
+    /// above-threshold interval.
+    pub fn contains_deg(&self, deg: f64) -> bool {
+        if !self.closes {
+            return true;
+        }
+        let len = (self.closing_deg - self.opening_deg).rem_euclid(360.0);
+        (deg - self.opening_deg).rem_euclid(360.0) <= len
+    }
+
+    /// Cam angle of the middle of the event, degrees in `[0, 360)`.
+    pub fn middle_deg(&self) -> f64 {
+        let len = (self.closing_deg - self.opening_deg).rem_euclid(360.0);
+        (self.opening_deg + 0.5 * len).rem_euclid(360.0)
+    }
+}
+
+/// The events of one revolution sampled at `n` equal steps (`lift[i]` at cam angle
+/// `i·360°/n`), ordered by opening angle from 0°; an event that wraps through 0° comes last.
+///
+/// `acc` and `jerk` are the run's derivatives on the same grid.
+pub fn find_events(lift: &[f64], acc: &[f64], jerk: &[f64], threshold: f64) -> Vec<Event> {
+    let n = lift.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let h_deg = 360.0 / n as f64;
+    let above = |i: usize| lift[i % n] > threshold;
+    let Some(closed) = (0..n).find(|&i| !above(i)) else {
+        // Open all round: one event with no crossings.
+        let (i_max, max_lift) = argmax(lift.iter().copied());
+        let ext = extremes(acc, jerk, 0, n);
+        return vec![Event {
+            opening_deg: 0.0,
+            closing_deg: 360.0,
+            duration_degca: 720.0,
+            max_lift,
+            max_lift_at_deg: i_max as f64 * h_deg,
+            acc_max: ext.0,
+            acc_min: ext.1,
+            jerk_max: ext.2,
+            lifted_deg: (0.0, 360.0 - h_deg),
+            closes: false,
+        }];
+    };
+    // Walk one revolution from a closed sample: every run of samples above the threshold is an
+    // event, bracketed by closed samples on both sides. Indices are unwrapped and start one
+    // revolution up, so that the flank walk below may step back across 0 without underflow.
+    let start = closed + n;
+    let mut runs: Vec<(usize, usize)> = Vec::new(); // (first, last) above, unwrapped
+    let mut k = start + 1;
+    while k <= start + n {
+        if above(k) {
+            let first = k;
+            while above(k + 1) {
+                k += 1;
+            }
+            runs.push((first, k));
+        }
+        k += 1;
+    }
+    let cross = |a: usize, b: usize| {
+        // Linear crossing of the threshold between samples a and b = a + 1.
+        let (va, vb) = (lift[a % n], lift[b % n]);
+        (a as f64 + (threshold - va) / (vb - va)) * h_deg
+    };
+    let mut events: Vec<Event> = Vec::with_capacity(runs.len());
+    let r = runs.len();
+    for (j, &(first, last)) in runs.iter().enumerate() {
+        let opening = cross(first - 1, first);
+        let closing = cross(last, last + 1);
+        // The lifted interval: down each flank until seated, but not into a neighbour's
+        // above-threshold samples (the previous run of the first event is the last run, one
+        // revolution earlier; the next run of the last event is the first, one later).
+        let lower = if j > 0 {
+            runs[j - 1].1 + 1
+        } else {
+            runs[r - 1].1 + 1 - n
+        };
+        let upper = if j + 1 < r {
+            runs[j + 1].0 - 1
+        } else {
+            runs[0].0 + n - 1
+        };
+        let mut lo = first;
+        while lo > lower && lift[(lo - 1) % n] > SEATED_LIFT {
+            lo -= 1;
+        }
+        let mut hi = last;
+        while hi < upper && lift[(hi + 1) % n] > SEATED_LIFT {
+            hi += 1;
+        }
+        let (i_max, max_lift) = argmax((first..=last).map(|i| lift[i % n]));
+        let ext = extremes_periodic(acc, jerk, lo, hi);
+        events.push(Event {
+            opening_deg: opening.rem_euclid(360.0),
+            closing_deg: closing.rem_euclid(360.0),
+            duration_degca: 2.0 * (closing - opening),
+            max_lift,
+            max_lift_at_deg: (((first + i_max) % n) as f64) * h_deg,
+            acc_max: ext.0,
+            acc_min: ext.1,
+            jerk_max: ext.2,
+            lifted_deg: ((lo % n) as f64 * h_deg, (hi % n) as f64 * h_deg),
+            closes: true,
+        });
+    }
+    events.sort_by(|a, b| {
+        let key = |e: &Event| (e.closing_deg < e.opening_deg, e.opening_deg);
+        key(a)
+            .partial_cmp(&key(b))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    events
+}
+
+/// Index and value of the largest element.
+fn argmax(values: impl Iterator<Item = f64>) -> (usize, f64) {
+    values
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |best, (i, v)| {
+            if v > best.1 {
+                (i, v)
+            } else {
+                best
+            }
+        })
+}
+
+/// (max acc, min acc, max |jerk|) over `[from, to)`.
+fn extremes(acc: &[f64], jerk: &[f64], from: usize, to: usize) -> (f64, f64, f64) {
+    extremes_periodic(acc, jerk, from, to - 1)
+}
+
+/// (max acc, min acc, max |jerk|) over the unwrapped index range `lo..=hi` (periodic).
+fn extremes_periodic(acc: &[f64], jerk: &[f64], lo: usize, hi: usize) -> (f64, f64, f64) {
+    let n = acc.len();
+    let mut e = (f64::NEG_INFINITY, f64::INFINITY, 0.0f64);
+    for i in lo..=hi {
+        let (a, j) = (acc[i % n], jerk[i % n]);
+        e = (e.0.max(a), e.1.min(a), e.2.max(j.abs()));
+    }
+    e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bump of lift `h` between cam angles `a` and `b` (degrees, may wrap), `sin²` shaped.
+    fn bump(deg: f64, a: f64, b: f64, h: f64) -> f64 {
+        let len = (b - a).rem_euclid(360.0);
+        let x = (deg - a).rem_euclid(360.0);
+        if x < len {
+            h * (std::f64::consts::PI * x / len).sin().powi(2)
+        } else {
+            0.0
+        }
+    }
+
+    fn sampled(f: impl Fn(f64) -> f64, n: usize) -> Vec<f64> {
+        (0..n).map(|i| f(i as f64 * 360.0 / n as f64)).collect()
+    }
+
+    #[test]
+    fn two_events_one_wrapping_are_separated_by_their_closed_gaps() {
+        let n = 3600;
+        // Main event 300°..100° (wraps through 0°), 8 mm; second event 180°..240°, 2 mm.
+        let lift = sampled(
+            |d| bump(d, 300.0, 100.0, 8.0) + bump(d, 180.0, 240.0, 2.0),
+            n,
+        );
+        let zeros = vec![0.0; n];
+        let ev = find_events(&lift, &zeros, &zeros, 0.3);
+        assert_eq!(ev.len(), 2, "{ev:?}");
+        let (second, main) = (ev[0], ev[1]);
+        // Threshold crossings of h sin²(π x/len): x = len/π · asin(√(t/h)).
+        let x = |len: f64, h: f64| len / std::f64::consts::PI * (0.3f64 / h).sqrt().asin();
+        let (xm, xs) = (x(160.0, 8.0), x(60.0, 2.0));
+        assert!((main.opening_deg - (300.0 + xm)).abs() < 2e-3, "{main:?}");
+        assert!((main.closing_deg - (100.0 - xm)).abs() < 2e-3, "{main:?}");
+        assert!((main.duration_degca - 2.0 * (160.0 - 2.0 * xm)).abs() < 4e-3);
+        assert!((main.max_lift - 8.0).abs() < 1e-12 && (main.max_lift_at_deg - 20.0).abs() < 1e-9);
+        assert!(
+            (second.opening_deg - (180.0 + xs)).abs() < 2e-3,
+            "{second:?}"
+        );
+        assert!((second.duration_degca - 2.0 * (60.0 - 2.0 * xs)).abs() < 4e-3);
+        assert!((second.max_lift - 2.0).abs() < 1e-12);
+        // The lifted intervals reach down to zero lift and stop there.
+        assert!(
+            (main.lifted_deg.0 - 300.1).abs() < 1e-9 && (main.lifted_deg.1 - 99.9).abs() < 1e-9
+        );
+        assert!((second.lifted_deg.0 - 180.1).abs() < 1e-9);
+        // Together the durations are far less than the span from the main opening to the
+        // second closing a single-event summary reports.
+        assert!(main.duration_degca + second.duration_degca < 2.0 * 220.0);
+        assert!(main.contains_deg(10.0) && !main.contains_deg(150.0) && second.contains_deg(210.0));
+    }
+
+    #[test]
+    fn acceleration_extremes_stay_within_each_event() {
+        let n = 720;
+        let lift = sampled(
+            |d| bump(d, 10.0, 100.0, 8.0) + bump(d, 200.0, 250.0, 2.0),
+            n,
+        );
+        // A marker acceleration: +5 inside the second event's lifted samples, −7 in the main
+        // event's, 99 in the closed gap (must not show up in either).
+        let acc: Vec<f64> = lift
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| {
+                let d = i as f64 * 0.5;
+                if v <= 0.0 {
+                    99.0
+                } else if d > 150.0 {
+                    5.0
+                } else {
+                    -7.0
+                }
+            })
+            .collect();
+        let ev = find_events(&lift, &acc, &vec![0.0; n], 0.3);
+        assert_eq!(ev.len(), 2);
+        assert_eq!((ev[0].acc_max, ev[0].acc_min), (-7.0, -7.0));
+        assert_eq!((ev[1].acc_max, ev[1].acc_min), (5.0, 5.0));
+    }
+
+    #[test]
+    fn never_closing_and_never_opening() {
+        let n = 360;
+        let ev = find_events(&vec![1.0; n], &vec![0.0; n], &vec![0.0; n], 0.3);
+        assert_eq!(ev.len(), 1);
+        assert!(!ev[0].closes && ev[0].duration_degca == 720.0);
+        assert!(find_events(&vec![0.1; n], &vec![0.0; n], &vec![0.0; n], 0.3).is_empty());
+    }
+}
