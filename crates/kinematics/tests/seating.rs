@@ -1,6 +1,7 @@
 //! The valve seats acceleration-continuously where the eccentric cuts an event at partial cam
 //! lift (issue 17), on the layout of `profiles/second-event.toml` built here in code.
 
+#![allow(clippy::unwrap_used)] // integration tests may unwrap, as tests/cli
 use hvvt_geometry::{Point, Vec2};
 use hvvt_kinematics::{phase_windows, Mechanism, Run, RunOptions, WindowOptions};
 use hvvt_synthesis::law::Law;
