@@ -12,15 +12,21 @@
 
 pub mod analysis;
 mod error;
+pub mod events;
 pub mod family;
 pub mod limits;
 pub mod loads;
 mod run;
+pub mod timing;
+pub mod windows;
 
 pub use error::KinematicsError;
+pub use events::{find_events, Event};
 pub use family::{simulate_family, Comparison, Family, FamilyPoint, Swept};
 pub use limits::{Bound, Evaluation, LimitRow, Limits, Outlines};
 pub use run::{Run, RunOptions, Summary};
+pub use timing::{EngineTiming, Side, Stroke};
+pub use windows::{phase_windows, EventWindow, MainWindow, PhaseWindows, WindowOptions};
 
 use hvvt_geometry::{roots, Circle, GeometryError, Point, PolarCurve, Rigid, Rot, Vec2};
 use hvvt_synthesis::{Layout, RockerContact, WorkingCurve};
