@@ -1,7 +1,7 @@
 //! The dispatcher: parses the arguments and hands each command its inputs.
 
 use crate::args::{Args, Command};
-use crate::commands::{check, compare, demo, export, optimise, report, simulate, synth};
+use crate::commands::{check, compare, demo, export, loads, optimise, report, simulate, synth};
 use crate::error::AppError;
 use clap::Parser;
 use std::process::ExitCode;
@@ -49,6 +49,21 @@ pub fn run() -> Result<ExitCode, AppError> {
                 tolerance,
                 polylines,
                 point_spacing,
+            },
+        ),
+        Command::Loads {
+            spec,
+            rpm,
+            phase,
+            output,
+            json,
+        } => loads::run(
+            &spec,
+            &output,
+            &loads::Flags {
+                rpm: rpm.as_deref(),
+                phase: phase.as_deref(),
+                json,
             },
         ),
         Command::Check { spec, json } => check::run(&spec, json),

@@ -70,6 +70,27 @@ pub enum Command {
         #[arg(long)]
         point_spacing: Option<f64>,
     },
+    /// Loads (DESIGN §10, the spec's [loads]): contact forces, Hertz stress, drive torques and
+    /// the limit speed at each phase and cam speed; a summary per phase and speed, one CSV per
+    /// run (cam angle; every force, stress and torque).
+    Loads {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// Cam speed in rpm (engine rpm = 2 × cam rpm): `3000`, or a range `1000:3000` (step
+        /// 250) or `1000:3000:500`. Default: the top of `loads.speed`.
+        #[arg(long, allow_hyphen_values = true)]
+        rpm: Option<String>,
+        /// Phase in degrees (as for `simulate`; `--control` for a static eccentric). Default:
+        /// the spec's usable range (or `eccentric.control`).
+        #[arg(long, visible_alias = "control", allow_hyphen_values = true)]
+        phase: Option<String>,
+        /// Output directory of the per-run CSV files.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+        /// Print the summary as JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Check every limit of the spec (curvature, accelerations, pressure angles, unwanted lift,
     /// continuity) over the phase range; exit 0 when all hold, 1 otherwise.
     Check {

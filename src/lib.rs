@@ -11,3 +11,4 @@ pub mod commands;
 pub mod error;
 pub mod settings;
 pub mod spec;
+pub mod spec_loads;

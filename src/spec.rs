@@ -54,6 +54,9 @@ pub struct Spec {
     pub limits: LimitsSpec,
     #[serde(default)]
     pub optimise: OptimiseSpec,
+    /// `[loads]` (DESIGN §10), in `spec_loads`.
+    #[serde(default)]
+    pub loads: Option<crate::spec_loads::LoadsSpec>,
 }
 
 /// The `[limits]` table of the spec. Every field has a default; angles are in degrees,

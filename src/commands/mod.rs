@@ -7,6 +7,7 @@ pub mod check;
 pub mod compare;
 pub mod demo;
 pub mod export;
+pub mod loads;
 pub mod optimise;
 pub mod report;
 pub mod simulate;
@@ -62,7 +63,8 @@ pub(crate) fn print_notes(design: &Design) {
 }
 
 /// Synthesises, simulates and checks the design at `phase` (a `--phase` argument) or over the
-/// limits' phase range (`limits.phase`, else `simulation.phase`).
+/// limits' phase range (`limits.phase`, else `simulation.phase`); with `[loads]` also the
+/// loads over `loads.speed` and their rows.
 ///
 /// # Errors
 ///
@@ -72,12 +74,22 @@ pub(crate) fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluatio
         .map(str::to_string)
         .or_else(|| limits_phase_arg(loaded));
     let settings = SimSettings::resolve(loaded, phase.as_deref(), None, None)?;
+    let loads = loaded.loads()?;
     let design = loaded.synthesize()?;
-    Ok(Evaluation::evaluate(
+    let mut ev = Evaluation::evaluate(
         design,
         settings.phases_deg,
         settings.options,
         &loaded.limits(),
         &loaded.outlines(),
-    )?)
+    )?;
+    if let Some(l) = loads {
+        ev.add_loads(&l.input, &l.limits).map_err(|e| match e {
+            e @ hvvt_kinematics::KinematicsError::Loads { .. } => {
+                AppError::from(loaded.loads_error(e))
+            }
+            e => AppError::from(e),
+        })?;
+    }
+    Ok(ev)
 }

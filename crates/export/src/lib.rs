@@ -9,6 +9,7 @@ pub mod design_files;
 pub mod design_report;
 pub mod dxf;
 mod error;
+pub mod loads;
 pub use error::ExportError;
 pub mod part;
 pub mod plot;

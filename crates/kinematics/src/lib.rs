@@ -19,7 +19,7 @@ mod run;
 
 pub use error::KinematicsError;
 pub use family::{simulate_family, Comparison, Family, FamilyPoint, Swept};
-pub use limits::{Bound, Evaluation, LimitRow, Limits, Outlines};
+pub use limits::{Bound, Evaluation, LimitRow, Limits, LoadLimits, Outlines};
 pub use run::{Run, RunOptions, Summary};
 
 use hvvt_geometry::{roots, Circle, GeometryError, Point, PolarCurve, Rigid, Rot, Vec2};

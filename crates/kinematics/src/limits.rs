@@ -13,11 +13,18 @@
 //! | `<part>.concave` | smallest concave contour radius of curvature | value ≥ wire radius + spark gap |
 //! | `pressure_angle.<contact>` | largest pressure angle at the cam, eccentric, rocker roller | value ≤ limit |
 //! | `clearance.<disk>_<body>` | smallest gap between a disk contour and a body outline | value ≥ limit |
+//! | `stress.<contact>` | largest Hertz p_max at the cam, eccentric, rocker roller and pad over phases and speeds | value ≤ limit |
+//! | `min_force.<contact>` | smallest contact force over phases and speeds (separation) | value ≥ margin |
+//! | `limit_speed` | the design's limit speed (smallest over contacts and phases) | value ≥ required speed |
+//! | `coil_bind` | installed length − maximum lift − coil-bind length of the valve spring | value ≥ 0 |
+//!
+//! The load rows (DESIGN §10) are added by [`Evaluation::add_loads`] when the spec has loads.
 //!
 //! Margin is the distance to the limit, positive when the limit holds.
 
 use crate::analysis::{self, ContourCurvature, Sweep};
 use crate::family::{simulate_family, Swept};
+use crate::loads::{Contact, Extreme, LoadsFamily, LoadsInput, LoadsSummary};
 use crate::{KinematicsError, Mechanism, Run, RunOptions};
 use hvvt_geometry::Point;
 use hvvt_synthesis::Design;
@@ -152,6 +159,21 @@ pub struct Evaluation {
     pub curvature: [ContourCurvature; 3],
     /// The checked limits.
     pub rows: Vec<LimitRow>,
+    /// The loads over the phases and the speed range, when the spec has loads
+    /// ([`Evaluation::add_loads`]).
+    pub loads: Option<LoadsFamily>,
+}
+
+/// The load limits of `hvvt check` (DESIGN §10); the smallest contact force is the loads
+/// input's margin.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadLimits {
+    /// Largest Hertz p_max per contact (cam, eccentric, rocker roller, pad), MPa.
+    pub stress: crate::loads::Stresses,
+    /// The speed the design must reach, cam rpm.
+    pub required_rpm: f64,
+    /// The operating speeds over which stress and force are checked, cam rpm.
+    pub speeds_rpm: Vec<f64>,
 }
 
 impl Evaluation {
@@ -205,7 +227,36 @@ impl Evaluation {
             sweeps,
             curvature,
             rows,
+            loads: None,
         })
+    }
+
+    /// Adds the loads at every phase of the evaluation and every speed of `limits`, and their
+    /// rows (stress, smallest force, limit speed, coil bind).
+    ///
+    /// # Errors
+    ///
+    /// An invalid loads input or speed, a failed solve.
+    pub fn add_loads(
+        &mut self,
+        input: &LoadsInput,
+        limits: &LoadLimits,
+    ) -> Result<(), KinematicsError> {
+        let fam = LoadsFamily::compute(
+            &self.mech,
+            input,
+            &self.phases_deg,
+            self.options.step,
+            &limits.speeds_rpm,
+        )?;
+        self.rows.extend(load_rows(
+            &fam,
+            input.margin,
+            limits,
+            Swept::of(&self.mech).noun(),
+        ));
+        self.loads = Some(fam);
+        Ok(())
     }
 
     /// What the evaluation sweeps.
@@ -486,6 +537,152 @@ fn clearance_rows(
                 ),
             });
         }
+    }
+    rows
+}
+
+/// "cam angle 41.5°, phase 130.0°, 3000 rpm".
+fn at_speed(theta_deg: f64, swept: &str, phase_deg: f64, rpm: f64) -> String {
+    format!("{}, {rpm} rpm", position(theta_deg, swept, phase_deg))
+}
+
+/// The worst of `pick` over every (phase, speed) summary of `fam`, with where.
+fn worst_summary(
+    fam: &LoadsFamily,
+    swept: &str,
+    pick: impl Fn(&LoadsSummary) -> Extreme,
+    larger: bool,
+) -> Option<(f64, String)> {
+    let mut best: Option<(f64, String)> = None;
+    for (p, row) in fam.phases_deg.iter().zip(&fam.summaries) {
+        for (rpm, s) in fam.speeds_rpm.iter().zip(row) {
+            let e = pick(s);
+            let better = best.as_ref().is_none_or(|b| {
+                if larger {
+                    e.value > b.0 || e.value.is_nan()
+                } else {
+                    e.value < b.0 || e.value.is_nan()
+                }
+            });
+            if better {
+                best = Some((e.value, at_speed(e.at_deg, swept, *p, *rpm)));
+            }
+        }
+    }
+    best
+}
+
+/// The load rows of a loads family: stress and smallest force per contact over every phase
+/// and speed, the design's limit speed, and the coil-bind margin when the spring's lengths are
+/// given.
+pub fn load_rows(fam: &LoadsFamily, margin: f64, lim: &LoadLimits, swept: &str) -> Vec<LimitRow> {
+    let mut rows = Vec::new();
+    let range = match (fam.speeds_rpm.first(), fam.speeds_rpm.last()) {
+        (Some(a), Some(b)) => format!("{a}..{b} rpm"),
+        _ => "no speed".into(),
+    };
+    type Pick = fn(&LoadsSummary) -> Extreme;
+    let stress: [(&str, &str, Pick, f64); 4] = [
+        (
+            "cam",
+            "cam contour on the cam roller",
+            |s| s.max_stress.cam,
+            lim.stress.cam,
+        ),
+        (
+            "eccentric",
+            "eccentric contour on the eccentric roller",
+            |s| s.max_stress.eccentric,
+            lim.stress.eccentric,
+        ),
+        (
+            "rocker",
+            "working curve on the rocker roller",
+            |s| s.max_stress.rocker,
+            lim.stress.rocker,
+        ),
+        (
+            "pad",
+            "rocker pad on the valve tip",
+            |s| s.max_stress.pad,
+            lim.stress.pad,
+        ),
+    ];
+    for (key, what, pick, limit) in stress {
+        let found = worst_summary(fam, swept, pick, true);
+        let (value, at) = found.map_or((None, "-".into()), |(v, a)| (Some(v), a));
+        rows.push(LimitRow {
+            name: format!("stress.{key}"),
+            description: format!("largest Hertz contact stress, {what} ({range})"),
+            value,
+            limit,
+            bound: Bound::Max,
+            unit: "MPa",
+            at,
+        });
+    }
+    for c in Contact::ALL {
+        let pick = move |s: &LoadsSummary| match c {
+            Contact::Pad => s.min_force.pad,
+            Contact::Cam => s.min_force.cam,
+            Contact::Eccentric => s.min_force.eccentric,
+            Contact::Rocker => s.min_force.rocker,
+        };
+        let found = worst_summary(fam, swept, pick, false);
+        let (value, at) = found.map_or((None, "-".into()), |(v, a)| (Some(v), a));
+        rows.push(LimitRow {
+            name: format!("min_force.{}", c.name()),
+            description: format!(
+                "smallest {} contact force ({range}; below the margin the contact separates)",
+                c.name()
+            ),
+            value,
+            limit: margin,
+            bound: Bound::Min,
+            unit: "N",
+            at,
+        });
+    }
+    let limit = fam.limit();
+    rows.push(LimitRow {
+        name: "limit_speed".into(),
+        description: format!(
+            "limit speed: the cam speed at which a contact force falls to the {margin} N margin (engine speed 2×)"
+        ),
+        value: limit.map(|l| l.speed.value),
+        limit: lim.required_rpm,
+        bound: Bound::Min,
+        unit: "rpm",
+        at: limit.map_or("-".into(), |l| {
+            if l.speed.value.is_finite() {
+                format!(
+                    "{} contact, {}",
+                    l.contact.name(),
+                    position(l.speed.at_deg, swept, fam.phases_deg[l.phase_index])
+                )
+            } else {
+                "no contact unloads with speed".into()
+            }
+        }),
+    });
+    if let Some(m) = fam
+        .runs
+        .iter()
+        .zip(&fam.phases_deg)
+        .filter_map(|(r, p)| r.coil_bind_margin.map(|m| (m, *p)))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+    {
+        rows.push(LimitRow {
+            name: "coil_bind".into(),
+            description:
+                "valve spring: installed length − maximum lift − coil-bind length (solid: < 0)"
+                    .into(),
+            value: Some(m.0),
+            limit: 0.0,
+            bound: Bound::Min,
+            unit: "mm",
+            at: format!("{swept} {}", deg(m.1)),
+        });
     }
     rows
 }

@@ -21,12 +21,14 @@
 //!   bearing torques is added to the total drive torque; it does not change the normal forces.
 //!   The pad slides on the valve tip without friction here.
 
+mod family;
 mod input;
 mod motion;
 mod solve;
 #[cfg(test)]
 mod tests;
 
+pub use family::{DesignLimit, LoadsFamily, TorqueComparison, TorquePoint};
 pub use input::{
     Body, ContactWidths, Friction, LeverSpring, LoadsInput, Material, Materials, SpringCurve,
     ValveTrain,
