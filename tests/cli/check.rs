@@ -28,7 +28,7 @@ fn reference_profile_passes_every_limit() {
     let out = hvvt(&["check", spec.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{text}");
-    assert!(text.contains("all 15 limits hold"), "{text}");
+    assert!(text.contains("all 25 limits hold"), "{text}");
     assert!(text.contains("clearance.cam_lever"), "{text}");
     let json = hvvt(&["check", spec.to_str().unwrap(), "--json"]);
     assert_eq!(json.status.code(), Some(0));

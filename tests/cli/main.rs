@@ -6,6 +6,7 @@
 mod check;
 mod compare;
 mod errors;
+mod loads;
 mod optimise;
 mod pipeline;
 mod regression;

@@ -70,6 +70,11 @@ pub fn table_text(c: &Comparison) -> String {
 /// "designs": [{"label", "path", "id", "sweep", "threshold_mm", "points": [{"angle_deg",
 /// "max_lift_mm", "duration_degca", "closing_acc_mm_per_rad2"}]}]}` (null where not reached).
 pub fn json_text(c: &Comparison) -> String {
+    to_json(&json_value(c)).unwrap_or_default()
+}
+
+/// The comparison as a JSON value (the document of [`json_text`]).
+pub fn json_value(c: &Comparison) -> serde_json::Value {
     let designs: Vec<_> = ["A", "B"]
         .iter()
         .zip(&c.families)
@@ -90,15 +95,14 @@ pub fn json_text(c: &Comparison) -> String {
             })
         })
         .collect();
-    to_json(&json!({
+    json!({
         "at_lift": {
             "lift_mm": c.at_lift,
             "duration_degca": c.durations,
             "ratio_b_over_a": c.ratio(),
         },
         "designs": designs,
-    }))
-    .unwrap_or_default()
+    })
 }
 
 /// The two Figure-13 charts.

@@ -411,6 +411,14 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         ],
     });
     figures.push(f);
+    if let Some(fam) = &ev.loads {
+        let (blocks, figs) = loads_section(ev, fam)?;
+        report.sections.push(Section {
+            heading: "Loads: forces, contact stress and drive torque".into(),
+            blocks,
+        });
+        figures.extend(figs);
+    }
     report.sections.push(Section {
         heading: "Not checked".into(),
         blocks: vec![Block::Paragraph(
@@ -421,6 +429,134 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         html: report.to_html(),
         figures,
     })
+}
+
+/// The loads section (DESIGN §10): forces, Hertz stress and torques against cam angle at the
+/// middle phase and the top speed of the range, and (the bench's Figure 20b) the mean and peak
+/// drive torque against phase at that speed.
+fn loads_section(
+    ev: &Evaluation,
+    fam: &hvvt_kinematics::loads::LoadsFamily,
+) -> Result<(Vec<Block>, Vec<Figure>), ExportError> {
+    let mut blocks = Vec::new();
+    let mut figures = Vec::new();
+    let (Some(&rpm), Some(run)) = (fam.speeds_rpm.last(), fam.runs.get(fam.runs.len() / 2)) else {
+        return Ok((blocks, figures));
+    };
+    let swept = ev.swept();
+    let angle = fam.phases_deg[fam.runs.len() / 2];
+    let sweep = run.at_speed(rpm);
+    let th: Vec<f64> = run.cam_angle.iter().map(|t| t.to_degrees()).collect();
+    let series =
+        |name: &str, v: Vec<f64>| Series::line(name, th.iter().copied().zip(v).collect::<Vec<_>>());
+    blocks.push(Block::Paragraph(format!(
+        "Rigid kinetostatics at {} {angle}° and {rpm} cam rpm ({} engine rpm), the top of the speed range: contact forces (compressive positive; below the margin the contact separates), Hertz p_max at each line contact, and the drive torque of each shaft in its own sense ({}). The limits are those of the check table.",
+        swept.noun(),
+        2.0 * rpm,
+        if fam.eccentric_rotates {
+            "positive: the shaft must be driven"
+        } else {
+            "the static eccentric's torque is a holding torque"
+        }
+    )));
+    let f = &sweep.forces;
+    let mut forces = Chart::new(
+        format!("Contact forces at {} {angle}°, {rpm} rpm", swept.noun()),
+        "cam angle [deg]",
+        "force [N]",
+    );
+    forces.series = vec![
+        series("pad on valve tip", f.iter().map(|x| x.pad).collect()),
+        series("cam roller N1", f.iter().map(|x| x.cam).collect()),
+        series(
+            "eccentric roller N2",
+            f.iter().map(|x| x.eccentric).collect(),
+        ),
+        series("rocker roller N3", f.iter().map(|x| x.rocker).collect()),
+        series("guide N_G", f.iter().map(|x| x.guide).collect()),
+    ];
+    let margin = ev.rows.iter().find(|r| r.name == "min_force.cam");
+    if let Some(m) = margin {
+        forces.limits.push(LimitLine::horizontal(
+            format!("margin {} N", m.limit),
+            m.limit,
+        ));
+    }
+    let st = &sweep.stress;
+    let mut stress = Chart::new(
+        format!(
+            "Hertz contact stress at {} {angle}°, {rpm} rpm",
+            swept.noun()
+        ),
+        "cam angle [deg]",
+        "p_max [MPa]",
+    );
+    stress.series = vec![
+        series("cam", st.iter().map(|x| x.cam).collect()),
+        series("eccentric", st.iter().map(|x| x.eccentric).collect()),
+        series("working curve", st.iter().map(|x| x.rocker).collect()),
+        series("pad", st.iter().map(|x| x.pad).collect()),
+    ];
+    if let Some(l) = ev
+        .rows
+        .iter()
+        .filter(|r| r.name.starts_with("stress."))
+        .map(|r| r.limit)
+        .reduce(f64::min)
+    {
+        stress
+            .limits
+            .push(LimitLine::horizontal(format!("limit {l} MPa"), l));
+    }
+    let mut torque = Chart::new(
+        format!("Drive torque at {} {angle}°, {rpm} rpm", swept.noun()),
+        "cam angle [deg]",
+        "torque [N·m]",
+    );
+    torque.series = vec![
+        series("camshaft", f.iter().map(|x| x.cam_torque).collect()),
+        series(
+            if fam.eccentric_rotates {
+                "eccentric shaft"
+            } else {
+                "eccentric (holding)"
+            },
+            f.iter().map(|x| x.eccentric_torque).collect(),
+        ),
+        series("total (with friction)", sweep.total_torque.clone()),
+    ];
+    let pts = fam.torques(rpm);
+    let mut fig20 = Chart::new(
+        format!(
+            "Drive torque against {} at {rpm} rpm (Figure 20b)",
+            swept.noun()
+        ),
+        format!("{} [deg]", swept.noun()),
+        "drive torque [N·m]",
+    );
+    fig20.series = vec![
+        Series::markers(
+            "mean (friction)",
+            pts.iter().map(|p| (p.angle_deg, p.mean)).collect(),
+        ),
+        Series::markers(
+            "mean |T|",
+            pts.iter().map(|p| (p.angle_deg, p.mean_abs)).collect(),
+        ),
+        Series::markers("peak", pts.iter().map(|p| (p.angle_deg, p.peak)).collect()),
+    ];
+    for (name, ch) in [
+        ("loads-forces", &forces),
+        ("loads-stress", &stress),
+        ("loads-torque", &torque),
+        ("loads-torque-phase", &fig20),
+    ] {
+        let f = plot(name, ch)?;
+        blocks.push(Block::Svg(f.svg.clone()));
+        figures.push(f);
+    }
+    blocks.push(Block::Pre(crate::loads::summary_text(fam, swept)));
+    Ok((blocks, figures))
 }
 
 /// An SVG in millimetres with y up: a `viewBox` around `pts` and a flipped group.
