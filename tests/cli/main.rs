@@ -8,6 +8,7 @@ mod compare;
 mod errors;
 mod optimise;
 mod pipeline;
+mod readme;
 mod regression;
 mod report;
 mod reread;
