@@ -9,6 +9,7 @@ mod errors;
 mod loads;
 mod optimise;
 mod pipeline;
+mod readme;
 mod regression;
 mod report;
 mod reread;
