@@ -36,6 +36,22 @@ const SKIPPED: &[(&str, &str)] = &[
         "cargo bench --bench contact",
         "a benchmark: minutes of measurement, no output to compare",
     ),
+    (
+        "cargo run --example design_in_code",
+        "an example: .ci/run runs every example",
+    ),
+    (
+        "cargo run --example phase_sweep",
+        "an example: .ci/run runs every example",
+    ),
+    (
+        "cargo run --example check_limits",
+        "an example: .ci/run runs every example",
+    ),
+    (
+        "cargo run --example export_dxf",
+        "an example: .ci/run runs every example",
+    ),
 ];
 
 /// The output directory (or file) each subcommand writes when `-o` is not given.
@@ -115,7 +131,11 @@ fn parse(readme: &str) -> BTreeMap<String, Case> {
             .strip_prefix("<!-- output of:")
             .and_then(|m| m.strip_suffix("-->"))
         {
-            assert!(!in_fence, "README.md:{}: a marker inside a fenced block", i + 1);
+            assert!(
+                !in_fence,
+                "README.md:{}: a marker inside a fenced block",
+                i + 1
+            );
             let mut parts = m.split(" | ").map(str::trim);
             let cmd = parts.next().unwrap_or_default();
             let cmd = cmd
@@ -384,7 +404,11 @@ fn run_case(c: &Case) -> Result<Ran, String> {
         errors.push("panicked".to_string());
     }
     if out.status.code() != Some(c.exit) {
-        errors.push(format!("exit {:?}, the README says {}", out.status.code(), c.exit));
+        errors.push(format!(
+            "exit {:?}, the README says {}",
+            out.status.code(),
+            c.exit
+        ));
     }
     for e in &c.expected {
         let (name, text) = if e.stderr {
@@ -429,7 +453,11 @@ fn file_table(readme: &str) -> Vec<(String, bool)> {
     {
         let mut cells = l.trim_matches('|').split(" | ");
         let first = cells.next().unwrap_or_default();
-        let demo_only = cells.next().unwrap_or_default().trim().starts_with("`demo` only");
+        let demo_only = cells
+            .next()
+            .unwrap_or_default()
+            .trim()
+            .starts_with("`demo` only");
         let names: Vec<&str> = first.split('`').skip(1).step_by(2).collect();
         let (exts, stems): (Vec<&str>, Vec<&str>) = names.iter().partition(|n| n.starts_with('.'));
         for s in &stems {
@@ -478,12 +506,16 @@ fn check_table(what: &str, dir: &Path, patterns: &[&str]) -> Vec<String> {
     let mut errors = Vec::new();
     for f in &files {
         if !patterns.iter().any(|p| name_matches(p, f)) {
-            errors.push(format!("`{what}` writes {f}, which the README's file table does not list"));
+            errors.push(format!(
+                "`{what}` writes {f}, which the README's file table does not list"
+            ));
         }
     }
     for p in patterns {
         if !files.iter().any(|f| name_matches(p, f)) {
-            errors.push(format!("the README's file table lists {p}, which `{what}` does not write"));
+            errors.push(format!(
+                "the README's file table lists {p}, which `{what}` does not write"
+            ));
         }
     }
     errors
@@ -515,7 +547,11 @@ fn readme_commands_run_and_print_what_the_readme_shows() {
             .map(|(c, h)| (c, h.join().expect("case thread")))
             .collect()
     });
-    eprintln!("{} README cases in {:.1} s", results.len(), t0.elapsed().as_secs_f64());
+    eprintln!(
+        "{} README cases in {:.1} s",
+        results.len(),
+        t0.elapsed().as_secs_f64()
+    );
     let mut errors: Vec<String> = Vec::new();
     let mut ran_of = BTreeMap::new();
     for (c, r) in results {
@@ -550,9 +586,18 @@ fn readme_matcher_elides_and_masks() {
     assert!(block_matches(&pat("a\n…\nb"), &["a", "b"]));
     assert!(!block_matches(&pat("a\nd"), &["a", "b", "d"]));
     assert!(line_matches("x: 1.0 s  it 5", "x:  12.3 s  it 5"));
-    assert!(line_matches("solver: 3 iterations, 398 ms", "solver: 3 iterations, 1234 ms"));
-    assert!(!line_matches("solver: 3 iterations", "solver: 4 iterations"));
-    assert!(line_matches("flanks leave … (rise", "flanks leave no plateau (rise"));
+    assert!(line_matches(
+        "solver: 3 iterations, 398 ms",
+        "solver: 3 iterations, 1234 ms"
+    ));
+    assert!(!line_matches(
+        "solver: 3 iterations",
+        "solver: 4 iterations"
+    ));
+    assert!(line_matches(
+        "flanks leave … (rise",
+        "flanks leave no plateau (rise"
+    ));
     assert!(line_matches("prefix …", "prefix and anything"));
     assert!(!line_matches("a … z", "a b y"));
     assert_eq!(mask_timing("9.000 mm, 0.3 s, 2s"), "9.000 mm, … s, 2s");
