@@ -36,11 +36,12 @@ impl From<hvvt_kinematics::KinematicsError> for AppError {
 ///
 /// # Errors
 ///
-/// The first file that cannot be written (nothing is written then).
+/// The first file that cannot be written; nothing was changed then (files written before it
+/// are removed, files replaced before it restored).
 pub fn commit(out: Outputs) -> Result<usize, AppError> {
     out.commit().map(|v| v.len()).map_err(|(p, e)| {
         AppError(format!(
-            "{}: cannot write: {e} (nothing was written)",
+            "{}: cannot write: {e} (nothing was written; files that existed are unchanged)",
             p.display()
         ))
     })

@@ -51,9 +51,52 @@ pub fn to_json<T: serde::Serialize + ?Sized>(value: &T) -> Result<String, serde_
 }
 
 /// A set of output files, written all together or not at all.
+///
+/// The guarantee of [`Outputs::commit`]: when it returns `Ok`, every file of the set holds its
+/// new contents; when it returns `Err`, the file system is as it was before the call — no file
+/// of the set was created, every file that existed before holds its old contents (and mode),
+/// and the directories the commit created are removed again. A process killed in the middle
+/// (power loss, `SIGKILL`) can leave `.hvvt-*` staging or backup files beside the targets, but
+/// never a target holding partial contents: every target is replaced by one `rename`.
 #[derive(Debug, Default)]
 pub struct Outputs {
     files: Vec<(PathBuf, Vec<u8>)>,
+}
+
+/// A file staged beside its target: its temporary path, and the backup of the file it
+/// replaces once it is moved in.
+struct Staged {
+    target: PathBuf,
+    temp: PathBuf,
+    backup: Option<PathBuf>,
+    installed: bool,
+}
+
+/// A fresh name `.hvvt-<what>-<pid>-<n>-<name>` beside `target`.
+fn sibling(target: &Path, what: &str, n: usize) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    target.with_file_name(format!(
+        ".hvvt-{what}-{}-{n}-{nanos:x}-{name}",
+        std::process::id()
+    ))
+}
+
+/// Creates `path` (which must not exist) with `data`. The file is created as any other with
+/// `open(O_CREAT)`, so it gets the mode the umask gives (0644 under 022), not tempfile's 0600.
+fn write_new(path: &Path, data: &[u8]) -> io::Result<()> {
+    use std::io::Write;
+    let mut f = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(path)?;
+    f.write_all(data)?;
+    f.sync_all()
 }
 
 impl Outputs {
@@ -72,37 +115,163 @@ impl Outputs {
         self.files.iter().map(|(p, _)| p.as_path())
     }
 
-    /// Writes every file: each first into a temporary file beside its target, and only when
-    /// all of them are written are they renamed into place. On an error no target is touched
-    /// (the temporaries are removed).
+    /// The number of files in the set.
+    pub fn len(&self) -> usize {
+        self.files.len()
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.files.is_empty()
+    }
+
+    /// Writes every file, all or none (the guarantee is [`Outputs`]'s).
+    ///
+    /// 1. *Stage*: the missing directories are created (and remembered), and every file is
+    ///    written, synced, into a new file beside its target (same directory, so the move in is
+    ///    a `rename` on one file system).
+    /// 2. *Move in*: for each target that exists, a hard link (a copy where links are not
+    ///    supported) keeps its old contents as a backup; then the staged file is renamed over
+    ///    the target, which replaces it atomically.
+    /// 3. On any failure in 1 or 2: every target moved in so far is restored from its backup
+    ///    (or removed when it did not exist), the staged files and the created directories are
+    ///    removed. On success the backups are removed.
+    ///
+    /// Two files of the set with the same path are refused before anything is written.
     ///
     /// # Errors
     ///
-    /// The I/O error with the path it concerns.
+    /// The I/O error with the path it concerns; nothing was changed then.
     pub fn commit(self) -> Result<Vec<PathBuf>, (PathBuf, io::Error)> {
-        use std::io::Write;
-        let mut staged = Vec::with_capacity(self.files.len());
-        for (path, data) in &self.files {
+        let mut seen = std::collections::HashSet::new();
+        for (p, _) in &self.files {
+            if !seen.insert(p.clone()) {
+                return Err((
+                    p.clone(),
+                    io::Error::new(
+                        io::ErrorKind::AlreadyExists,
+                        "two outputs of this run have this same name",
+                    ),
+                ));
+            }
+        }
+        let mut created_dirs: Vec<PathBuf> = Vec::new();
+        let mut staged: Vec<Staged> = Vec::with_capacity(self.files.len());
+        let result = Self::stage(&self.files, &mut created_dirs, &mut staged)
+            .and_then(|()| Self::move_in(&mut staged));
+        match result {
+            Ok(()) => {
+                for s in &staged {
+                    if let Some(b) = &s.backup {
+                        let _ = std::fs::remove_file(b);
+                    }
+                }
+                Ok(staged.into_iter().map(|s| s.target).collect())
+            }
+            Err(e) => {
+                Self::roll_back(&staged, &created_dirs);
+                Err(e)
+            }
+        }
+    }
+
+    fn stage(
+        files: &[(PathBuf, Vec<u8>)],
+        created_dirs: &mut Vec<PathBuf>,
+        staged: &mut Vec<Staged>,
+    ) -> Result<(), (PathBuf, io::Error)> {
+        for (n, (path, data)) in files.iter().enumerate() {
             let dir = path
                 .parent()
                 .filter(|d| !d.as_os_str().is_empty())
                 .unwrap_or(Path::new("."));
-            std::fs::create_dir_all(dir).map_err(|e| (dir.to_path_buf(), e))?;
-            let mut tmp = tempfile::Builder::new()
-                .prefix(".hvvt-")
-                .tempfile_in(dir)
-                .map_err(|e| (path.clone(), e))?;
-            tmp.write_all(data)
-                .and_then(|_| tmp.flush())
-                .map_err(|e| (path.clone(), e))?;
-            staged.push((tmp, path.clone()));
+            // Create the missing ancestors one by one, outermost first, remembering each.
+            let missing: Vec<&Path> = dir.ancestors().take_while(|a| !a.exists()).collect();
+            for d in missing.into_iter().rev() {
+                if d.as_os_str().is_empty() {
+                    continue;
+                }
+                std::fs::create_dir(d).map_err(|e| (d.to_path_buf(), e))?;
+                created_dirs.push(d.to_path_buf());
+            }
+            let target = if path.parent().is_some_and(|d| !d.as_os_str().is_empty()) {
+                path.clone()
+            } else {
+                Path::new(".").join(path)
+            };
+            let mut attempt = 0;
+            let temp = loop {
+                let t = sibling(&target, "new", n * 16 + attempt);
+                match write_new(&t, data) {
+                    Ok(()) => break t,
+                    Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempt < 15 => {
+                        attempt += 1;
+                    }
+                    Err(e) => {
+                        let _ = std::fs::remove_file(&t);
+                        return Err((path.clone(), e));
+                    }
+                }
+            };
+            staged.push(Staged {
+                target: path.clone(),
+                temp,
+                backup: None,
+                installed: false,
+            });
         }
-        let mut done = Vec::with_capacity(staged.len());
-        for (tmp, path) in staged {
-            tmp.persist(&path).map_err(|e| (path.clone(), e.error))?;
-            done.push(path);
+        Ok(())
+    }
+
+    fn move_in(staged: &mut [Staged]) -> Result<(), (PathBuf, io::Error)> {
+        for (n, s) in staged.iter_mut().enumerate() {
+            let target = s.target.clone();
+            let meta = std::fs::symlink_metadata(&target);
+            if let Ok(m) = &meta {
+                if m.is_dir() {
+                    return Err((
+                        target,
+                        io::Error::new(
+                            io::ErrorKind::AlreadyExists,
+                            "a directory stands where this file goes",
+                        ),
+                    ));
+                }
+                let b = sibling(&target, "old", n);
+                if std::fs::hard_link(&target, &b).is_err() {
+                    std::fs::copy(&target, &b).map_err(|e| (target.clone(), e))?;
+                }
+                s.backup = Some(b);
+            }
+            std::fs::rename(&s.temp, &target).map_err(|e| (target.clone(), e))?;
+            s.installed = true;
         }
-        Ok(done)
+        Ok(())
+    }
+
+    /// Undoes a failed commit: targets restored (or removed), staged files and created
+    /// directories removed. Best effort: each step is tried whatever the others gave.
+    fn roll_back(staged: &[Staged], created_dirs: &[PathBuf]) {
+        for s in staged.iter().rev() {
+            if s.installed {
+                match &s.backup {
+                    Some(b) => {
+                        let _ = std::fs::rename(b, &s.target);
+                    }
+                    None => {
+                        let _ = std::fs::remove_file(&s.target);
+                    }
+                }
+            } else {
+                let _ = std::fs::remove_file(&s.temp);
+                if let Some(b) = &s.backup {
+                    let _ = std::fs::remove_file(b);
+                }
+            }
+        }
+        for d in created_dirs.iter().rev() {
+            let _ = std::fs::remove_dir(d);
+        }
     }
 }
 
@@ -136,5 +305,77 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_failed_move_in_restores_every_file_that_existed() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.csv");
+        std::fs::write(&a, "old a\n").unwrap();
+        // The last file of the set fails when it is moved in: a directory stands there.
+        std::fs::create_dir(dir.path().join("c.csv")).unwrap();
+        let mut o = Outputs::new();
+        o.add(&a, "new a\n");
+        o.add(dir.path().join("b.csv"), "new b\n");
+        o.add(dir.path().join("sub").join("d.csv"), "new d\n");
+        o.add(dir.path().join("c.csv"), "new c\n");
+        let (p, _) = o.commit().unwrap_err();
+        assert!(p.ends_with("c.csv"));
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "old a\n");
+        assert_eq!(listing(dir.path()), ["a.csv", "c.csv"]);
+        assert!(listing(&dir.path().join("c.csv")).is_empty());
+    }
+
+    #[test]
+    fn a_successful_commit_replaces_and_leaves_no_staging_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.csv");
+        std::fs::write(&a, "old a\n").unwrap();
+        let mut o = Outputs::new();
+        o.add(&a, "new a\n");
+        o.add(dir.path().join("b.csv"), "new b\n");
+        assert_eq!(o.commit().unwrap().len(), 2);
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "new a\n");
+        assert_eq!(listing(dir.path()), ["a.csv", "b.csv"]);
+    }
+
+    #[test]
+    fn two_files_of_one_name_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut o = Outputs::new();
+        o.add(dir.path().join("a.csv"), "1");
+        o.add(dir.path().join("a.csv"), "2");
+        assert!(o.commit().is_err());
+        assert!(listing(dir.path()).is_empty());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn files_get_the_mode_the_umask_gives() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        // A file created the ordinary way shows what the umask gives (0644 under 022).
+        let plain = dir.path().join("plain");
+        std::fs::write(&plain, "").unwrap();
+        let want = std::fs::metadata(&plain).unwrap().permissions().mode() & 0o777;
+        let mut o = Outputs::new();
+        o.add(dir.path().join("a.dxf"), "x");
+        o.commit().unwrap();
+        let got = std::fs::metadata(dir.path().join("a.dxf"))
+            .unwrap()
+            .permissions()
+            .mode()
+            & 0o777;
+        assert_eq!(got, want, "{got:o} against {want:o}");
+        assert_ne!(got, 0o600);
     }
 }
