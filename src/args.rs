@@ -39,10 +39,10 @@ pub enum Command {
         #[arg(short, long, default_value = "out")]
         output: PathBuf,
         /// Cam-angle step in degrees (default: the spec's, 0.1).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         step: Option<f64>,
         /// Lift threshold of the duration in mm (default: the spec's, 0.3).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         threshold: Option<f64>,
         /// Print the summary as JSON instead of a table.
         #[arg(long)]
@@ -60,14 +60,14 @@ pub enum Command {
         #[arg(long)]
         format: Option<String>,
         /// Arc-fit tolerance in mm (default: the spec's, 0.0005).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         tolerance: Option<f64>,
         /// R2000 only: write each path as one LWPOLYLINE with bulges.
         #[arg(long)]
         polylines: bool,
         /// Also write each contour as points exactly on it at this chord spacing, mm
         /// (`cam_points.csv`, `eccentric_points.csv`, `working_curve_points.csv`).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         point_spacing: Option<f64>,
     },
     /// Check every limit of the spec (curvature, accelerations, pressure angles, unwanted lift,

@@ -7,6 +7,7 @@
 
 pub mod app;
 mod args;
+pub mod bounds;
 pub mod commands;
 pub mod error;
 pub mod settings;

@@ -98,6 +98,7 @@ pub struct LimitsSpec {
     pub clearance: f64,
     /// Phase range `[from, to]` over which the limits must hold, degrees. Default
     /// `simulation.phase`.
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub phase: Option<[f64; 2]>,
     /// Phase step over that range, degrees. Default `simulation.phase_step`.
     pub phase_step: Option<f64>,
@@ -180,6 +181,7 @@ pub struct DesignMeta {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DiskSpec {
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub center: [f64; 2],
     pub sense: SenseSpec,
     pub base_radius: f64,
@@ -196,6 +198,7 @@ pub struct DiskSpec {
 pub struct EccentricSpec {
     #[serde(default)]
     pub kind: EccentricKind,
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub center: [f64; 2],
     pub sense: SenseSpec,
     pub roller_radius: f64,
@@ -208,8 +211,10 @@ pub struct EccentricSpec {
     /// Eccentric circle radius, mm.
     pub radius: Option<f64>,
     /// Circle centre relative to the shaft centre at control angle 0, mm.
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub offset: Option<[f64; 2]>,
     /// Control-angle range `[from, to]`, degrees.
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub control: Option<[f64; 2]>,
     /// Control-angle step over the range, degrees.
     pub control_step: Option<f64>,
@@ -282,13 +287,17 @@ pub enum SegmentSpec {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LeverSpec {
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub cam_roller: [f64; 2],
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub eccentric_roller: [f64; 2],
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub guide_point: Option<[f64; 2]>,
     /// Bore diameter of both roller axles in the lever drawing, mm.
     #[serde(default = "default_axle_bore")]
     pub axle_bore_diameter: f64,
     /// Outline of the lever body: a closed polygon, head frame in the reference configuration.
+    #[serde(default, deserialize_with = "crate::bounds::xy_list_opt")]
     pub outline: Option<Vec<[f64; 2]>>,
 }
 
@@ -299,6 +308,7 @@ fn default_axle_bore() -> f64 {
 #[derive(Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct GuideSpec {
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub center: Option<[f64; 2]>,
     pub radius: Option<f64>,
 }
@@ -306,18 +316,23 @@ pub struct GuideSpec {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RockerSpec {
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub pivot: [f64; 2],
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub roller_center: [f64; 2],
     pub roller_radius: f64,
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub pad_center: [f64; 2],
     pub pad_radius: f64,
     /// Outline of the rocker body: a closed polygon, head frame in the reference configuration.
+    #[serde(default, deserialize_with = "crate::bounds::xy_list_opt")]
     pub outline: Option<Vec<[f64; 2]>>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ValveSpec {
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub direction: [f64; 2],
     pub max_lift: f64,
 }
@@ -379,6 +394,7 @@ pub struct SimulationSpec {
     #[serde(default = "default_threshold")]
     pub threshold: f64,
     /// Usable phase range `[from, to]`, degrees.
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub phase: Option<[f64; 2]>,
     /// Phase step over the usable range, degrees.
     #[serde(default = "default_phase_step")]
@@ -457,6 +473,7 @@ impl Loaded {
                     path: path.to_path_buf(),
                 };
                 loaded.check_outlines()?;
+                loaded.validate()?;
                 Ok(loaded)
             }
             Err(e) => {
@@ -545,8 +562,14 @@ impl Loaded {
 
     /// Reads and parses a spec file.
     pub fn read(path: &Path) -> Result<Loaded, SpecError> {
-        let source = std::fs::read_to_string(path).map_err(|e| SpecError {
-            message: format!("{}: cannot read the spec: {e}", path.display()),
+        let bytes =
+            crate::bounds::read_bounded(path, crate::bounds::MAX_SPEC_BYTES).map_err(|e| {
+                SpecError {
+                    message: format!("{}: cannot read the spec: {e}", path.display()),
+                }
+            })?;
+        let source = String::from_utf8(bytes).map_err(|e| SpecError {
+            message: format!("{}: the spec is not UTF-8 text: {e}", path.display()),
         })?;
         Loaded::parse(path, source)
     }
@@ -950,8 +973,9 @@ impl Loaded {
             (None, Some(table)) => {
                 let path = self.path.parent().unwrap_or(Path::new(".")).join(table);
                 let field = format!("{name}.lift.table");
-                let mut rdr = csv::Reader::from_path(&path)
+                let bytes = crate::bounds::read_bounded(&path, crate::bounds::MAX_TABLE_BYTES)
                     .map_err(|e| self.error(&field, format!("{}: {e}", path.display())))?;
+                let mut rdr = csv::Reader::from_reader(bytes.as_slice());
                 let headers = rdr
                     .headers()
                     .map_err(|e| self.error(&field, format!("{}: {e}", path.display())))?
@@ -965,6 +989,16 @@ impl Loaded {
                 };
                 let (mut angles, mut lifts) = (Vec::new(), Vec::new());
                 for (k, rec) in rdr.records().enumerate() {
+                    if k >= crate::bounds::MAX_TABLE_ROWS {
+                        return Err(self.error(
+                            &field,
+                            format!(
+                                "{}: more than {} rows",
+                                path.display(),
+                                crate::bounds::MAX_TABLE_ROWS
+                            ),
+                        ));
+                    }
                     let rec =
                         rec.map_err(|e| self.error(&field, format!("{}: {e}", path.display())))?;
                     let num = |i: usize| -> Result<f64, SpecError> {

@@ -36,6 +36,7 @@ pub fn run(spec: &Path, dxf: &Path, flags: &Flags) -> Result<ExitCode, AppError>
         flags.point_spacing,
     )?;
     let design = loaded.synthesize()?;
+    super::refuse_undercut(&loaded, &design)?;
     let parts = drawings(&design, &opts).map_err(|e| export_error(&loaded, e))?;
     let mut out = Outputs::new();
     for (name, data) in parts.files {

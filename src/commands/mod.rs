@@ -13,7 +13,7 @@ pub mod simulate;
 pub mod synth;
 
 use crate::error::AppError;
-use crate::settings::{drawing_settings, limits_phase_arg, SimSettings};
+use crate::settings::{drawing_settings, SimSettings};
 use crate::spec::Loaded;
 use hvvt_export::design_files::{design_tables, drawings};
 use hvvt_export::summary::synthesis_notes;
@@ -43,6 +43,7 @@ pub(crate) fn add_design_outputs(
     dir: &Path,
     out: &mut Outputs,
 ) -> Result<Vec<String>, AppError> {
+    refuse_undercut(loaded, design)?;
     let step = loaded.spec.synthesis.step.to_radians();
     let tables = design_tables(design, &loaded.design_id(), &loaded.spec.design.name, step)
         .map_err(|e| export_error(loaded, e))?;
@@ -68,10 +69,7 @@ pub(crate) fn print_notes(design: &Design) {
 ///
 /// Bad settings, a failed synthesis or solve.
 pub(crate) fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluation, AppError> {
-    let phase = phase
-        .map(str::to_string)
-        .or_else(|| limits_phase_arg(loaded));
-    let settings = SimSettings::resolve(loaded, phase.as_deref(), None, None)?;
+    let settings = SimSettings::resolve_for_limits(loaded, phase)?;
     let design = loaded.synthesize()?;
     Ok(Evaluation::evaluate(
         design,
@@ -80,4 +78,56 @@ pub(crate) fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluatio
         &loaded.limits(),
         &loaded.outlines(),
     )?)
+}
+
+/// Refuses a design whose roller cannot follow its pitch curve (undercut: a convex pitch radius
+/// of curvature smaller than the roller radius), before the contours are fitted: the contour
+/// would loop, and the arc fit would fail with a solver's message instead of the cause.
+///
+/// # Errors
+///
+/// The roller radius field, located, with the smallest convex pitch radius and where it is.
+pub(crate) fn refuse_undercut(loaded: &Loaded, design: &Design) -> Result<(), AppError> {
+    use hvvt_kinematics::analysis::{disk_curvature, working_curvature};
+    let mut parts = vec![
+        ("cam", "cam.roller_radius", disk_curvature(&design.cam)),
+        (
+            "eccentric",
+            "eccentric.roller_radius",
+            disk_curvature(&design.eccentric),
+        ),
+    ];
+    if let Ok(wc) = working_curvature(&design.working, &design.layout, 200, 1000) {
+        parts.push(("working curve", "rocker.roller_radius", wc));
+    }
+    for (part, field, c) in parts {
+        let Some((rho, i)) = c.min_convex_pitch_radius() else {
+            continue;
+        };
+        if rho < c.roller_radius {
+            let s = &c.samples[i];
+            let at = if part == "working curve" {
+                if s.param < 0.0 {
+                    format!(
+                        "on the zero-lift arc {:.3}° from the transition",
+                        s.param.to_degrees()
+                    )
+                } else {
+                    format!("at u = {:.3} of the lift area", s.param)
+                }
+            } else {
+                format!("at {part} angle {:.3}°", s.param.to_degrees())
+            };
+            return Err(AppError::from(loaded.error(
+                field,
+                format!(
+                    "{} mm exceeds the smallest convex pitch radius of curvature of the {part}, \
+                     {rho:.4} mm {at}: undercut (a smaller roller, a larger base radius or \
+                     longer flanks)",
+                    c.roller_radius
+                ),
+            )));
+        }
+    }
+    Ok(())
 }

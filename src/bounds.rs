@@ -1,0 +1,523 @@
+//! The bounds on every input that sets how much work or memory a run takes, and the
+//! validation of the whole spec against its documented ranges before any work starts.
+//!
+//! docs/spec.md ("Bounds") lists every bound with its reason. Each check names the field (with
+//! file:line:column) or the flag, and the bound.
+
+use crate::spec::{Loaded, SegmentSpec, SpecError};
+use serde::{Deserialize, Deserializer};
+
+/// Largest spec file, bytes (1 MiB: the reference is 10 kB; a spec this large is not a spec).
+pub const MAX_SPEC_BYTES: u64 = 1 << 20;
+/// Largest lift table file, bytes (8 MiB).
+pub const MAX_TABLE_BYTES: u64 = 8 << 20;
+/// Most rows of a lift table (one every 0.0036°: far finer than any grid the tool uses).
+pub const MAX_TABLE_ROWS: usize = 100_000;
+/// Most points of a body outline (`lever.outline`, `rocker.outline`): the clearance check costs
+/// outline edges × disk positions.
+pub const MAX_OUTLINE_POINTS: usize = 1_000;
+/// Most segments of a lift curve.
+pub const MAX_SEGMENTS: usize = 360;
+/// Most control values (and knots) of an acceleration law.
+pub const MAX_CONTROLS: usize = 1_000;
+/// Smallest angle step (synthesis, simulation), degrees: 36 000 positions a revolution.
+pub const MIN_STEP_DEG: f64 = 0.01;
+/// Largest synthesis step, degrees.
+pub const MAX_SYNTHESIS_STEP_DEG: f64 = 5.0;
+/// Largest simulation step, degrees.
+pub const MAX_SIMULATION_STEP_DEG: f64 = 10.0;
+/// Most phases (or control angles) of one sweep.
+pub const MAX_PHASES: usize = 1_000;
+/// Most mechanism positions of one sweep: phases × 360°/step (the reference: 16 × 3600).
+pub const MAX_POSITIONS: f64 = 2.0e6;
+/// Arc-fit tolerance range, mm: below 10 nm the fit needs more arcs than the EDM controller's
+/// resolution can use; above 0.1 mm the drawing is no longer the part.
+pub const TOLERANCE_MM: (f64, f64) = (1e-5, 0.1);
+/// `--point-spacing` range, mm: below 1 µm a contour is hundreds of thousands of points.
+pub const POINT_SPACING_MM: (f64, f64) = (1e-3, 10.0);
+/// Largest length or coordinate, mm (10 m).
+pub const MAX_MM: f64 = 1e4;
+/// Smallest eccentricity of a static eccentric, mm.
+pub const MIN_ECCENTRICITY_MM: f64 = 1e-6;
+
+/// Deserialises a point or range `[a, b]`: exactly two numbers (a longer array is an error,
+/// not truncated).
+pub fn xy<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    exact2(&v).map_err(serde::de::Error::custom)
+}
+
+/// As [`xy`], optional.
+pub fn xy_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    xy(d).map(Some)
+}
+
+/// A list of points `[[x, y], ...]`, each exactly two numbers.
+pub fn xy_list_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<[f64; 2]>>, D::Error> {
+    let v = Vec::<Vec<f64>>::deserialize(d)?;
+    v.iter()
+        .enumerate()
+        .map(|(i, p)| exact2(p).map_err(|e| format!("point {i}: {e}")))
+        .collect::<Result<Vec<_>, _>>()
+        .map(Some)
+        .map_err(serde::de::Error::custom)
+}
+
+fn exact2(v: &[f64]) -> Result<[f64; 2], String> {
+    match v {
+        [a, b] => Ok([*a, *b]),
+        _ => Err(format!(
+            "expected exactly 2 numbers [x, y] (or [from, to]), got {}",
+            v.len()
+        )),
+    }
+}
+
+/// Reads at most `max` bytes of `path`; more is an error naming the bound.
+pub fn read_bounded(path: &std::path::Path, max: u64) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let f = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut buf = Vec::new();
+    f.take(max + 1)
+        .read_to_end(&mut buf)
+        .map_err(|e| e.to_string())?;
+    if buf.len() as u64 > max {
+        return Err(format!("larger than the bound of {max} bytes"));
+    }
+    Ok(buf)
+}
+
+/// Whether `step` lies in `[MIN_STEP_DEG, max]` and divides 360°.
+pub fn step_ok(step: f64, max: f64) -> bool {
+    step.is_finite()
+        && (MIN_STEP_DEG..=max).contains(&step)
+        && ((360.0 / step) - (360.0 / step).round()).abs() <= 1e-9
+}
+
+/// The number of members of a sweep `from..=to` in steps of `step`, or why it is refused.
+pub fn sweep_count(range: [f64; 2], step: f64) -> Result<usize, String> {
+    let [a, b] = range;
+    if !(a.is_finite() && b.is_finite() && a.abs() <= 3600.0 && b.abs() <= 3600.0) {
+        return Err(format!(
+            "[{a}, {b}]: the ends must be finite angles within ±3600°"
+        ));
+    }
+    if b < a {
+        return Err(format!("[{a}, {b}] runs backwards (from must be <= to)"));
+    }
+    if !(step.is_finite() && step > 0.0) {
+        return Err(format!("step {step}°: must be a positive angle"));
+    }
+    let n = ((b - a) / step + 1e-9).floor() + 1.0;
+    if n > MAX_PHASES as f64 {
+        return Err(format!(
+            "{n} members at a step of {step}° over [{a}, {b}]: at most {MAX_PHASES}"
+        ));
+    }
+    Ok(n as usize)
+}
+
+type Check = Result<(), SpecError>;
+
+impl Loaded {
+    /// A length in `(0, MAX_MM]` mm.
+    fn length(&self, field: &str, v: f64) -> Check {
+        if v.is_finite() && v > 0.0 && v <= MAX_MM {
+            Ok(())
+        } else {
+            Err(self.error(
+                field,
+                format!("{v} mm: must be a positive length of at most {MAX_MM} mm"),
+            ))
+        }
+    }
+
+    /// A point with finite coordinates within ±`MAX_MM` mm.
+    fn point(&self, field: &str, p: [f64; 2]) -> Check {
+        if p.iter().all(|c| c.is_finite() && c.abs() <= MAX_MM) {
+            Ok(())
+        } else {
+            Err(self.error(
+                field,
+                format!(
+                    "[{}, {}]: coordinates must be finite, within ±{MAX_MM} mm",
+                    p[0], p[1]
+                ),
+            ))
+        }
+    }
+
+    /// A finite number in `[lo, hi]` (or `(lo, hi)` where `open`).
+    fn within(&self, field: &str, v: f64, lo: f64, hi: f64, open: bool, unit: &str) -> Check {
+        let ok = v.is_finite()
+            && if open {
+                v > lo && v < hi
+            } else {
+                v >= lo && v <= hi
+            };
+        if ok {
+            Ok(())
+        } else {
+            let (l, r) = if open { ("(", ")") } else { ("[", "]") };
+            Err(self.error(
+                field,
+                format!("{v}{unit}: must be a finite number in {l}{lo}, {hi}{r}{unit}"),
+            ))
+        }
+    }
+
+    /// Validates the whole spec against its documented ranges and bounds, before any work:
+    /// every number finite and in range (limits included), points exactly `[x, y]`, the
+    /// documented rules of each law, the bounds on work and memory. Then resolves the design
+    /// input (lift curves, tables, laws), so that every command — `optimise` included — refuses
+    /// a spec any other command would refuse.
+    ///
+    /// # Errors
+    ///
+    /// The first field out of range, located.
+    pub fn validate(&self) -> Check {
+        self.validate_parts()?;
+        self.validate_settings()?;
+        self.validate_limits()?;
+        self.design_input().map(|_| ())
+    }
+
+    // One statement per field in the order docs/spec.md lists them.
+    fn validate_parts(&self) -> Check {
+        let s = &self.spec;
+        self.point("cam.center", s.cam.center)?;
+        self.length("cam.base_radius", s.cam.base_radius)?;
+        if let Some(h) = s.cam.max_lift {
+            self.length("cam.max_lift", h)?;
+        }
+        self.length("cam.roller_radius", s.cam.roller_radius)?;
+        if let Some(b) = s.cam.bore_diameter {
+            self.length("cam.bore_diameter", b)?;
+        }
+        self.segments("cam", s.cam.lift.segments.as_deref())?;
+        let e = &s.eccentric;
+        self.point("eccentric.center", e.center)?;
+        self.length("eccentric.roller_radius", e.roller_radius)?;
+        for (f, v) in [
+            ("eccentric.bore_diameter", e.bore_diameter),
+            ("eccentric.base_radius", e.base_radius),
+            ("eccentric.max_lift", e.max_lift),
+            ("eccentric.radius", e.radius),
+        ] {
+            if let Some(v) = v {
+                self.length(f, v)?;
+            }
+        }
+        if let Some(l) = &e.lift {
+            self.segments("eccentric", l.segments.as_deref())?;
+        }
+        if let Some(o) = e.offset {
+            self.point("eccentric.offset", o)?;
+            if o[0].hypot(o[1]) < MIN_ECCENTRICITY_MM {
+                return Err(self.error(
+                    "eccentric.offset",
+                    format!(
+                        "[{}, {}]: a static eccentric needs an eccentricity of at least \
+                         {MIN_ECCENTRICITY_MM} mm (with none, the control angle changes nothing)",
+                        o[0], o[1]
+                    ),
+                ));
+            }
+        }
+        if let Some(c) = e.control {
+            if c[1] - c[0] > 360.0 {
+                return Err(self.error(
+                    "eccentric.control",
+                    format!("[{}, {}] spans more than a whole turn", c[0], c[1]),
+                ));
+            }
+            let step = e.control_step.unwrap_or(crate::spec::DEFAULT_CONTROL_STEP);
+            let field = if e.control_step.is_some() && !(step.is_finite() && step > 0.0) {
+                "eccentric.control_step"
+            } else {
+                "eccentric.control"
+            };
+            sweep_count(c, step).map_err(|r| self.error(field, r))?;
+        } else if let Some(st) = e.control_step {
+            self.within("eccentric.control_step", st, 0.0, 360.0, true, "°")?;
+        }
+        let l = &s.lever;
+        self.point("lever.cam_roller", l.cam_roller)?;
+        self.point("lever.eccentric_roller", l.eccentric_roller)?;
+        if let Some(g) = l.guide_point {
+            self.point("lever.guide_point", g)?;
+        }
+        self.length("lever.axle_bore_diameter", l.axle_bore_diameter)?;
+        if let Some(c) = s.guide.center {
+            self.point("guide.center", c)?;
+        }
+        if let Some(r) = s.guide.radius {
+            self.length("guide.radius", r)?;
+        }
+        let r = &s.rocker;
+        self.point("rocker.pivot", r.pivot)?;
+        self.point("rocker.roller_center", r.roller_center)?;
+        self.length("rocker.roller_radius", r.roller_radius)?;
+        self.point("rocker.pad_center", r.pad_center)?;
+        self.length("rocker.pad_radius", r.pad_radius)?;
+        for (f, o) in [
+            ("lever.outline", &l.outline),
+            ("rocker.outline", &r.outline),
+        ] {
+            if let Some(pts) = o {
+                if pts.len() > MAX_OUTLINE_POINTS {
+                    return Err(self.error(
+                        f,
+                        format!(
+                            "{} points: at most {MAX_OUTLINE_POINTS} (the clearance check costs \
+                             points × disk positions)",
+                            pts.len()
+                        ),
+                    ));
+                }
+                for (k, p) in pts.iter().enumerate() {
+                    self.point(&format!("{f}[{k}]"), *p)?;
+                }
+            }
+        }
+        let d = s.valve.direction;
+        self.point("valve.direction", d)?;
+        if !(d[0].hypot(d[1]) > 1e-9) {
+            return Err(self.error(
+                "valve.direction",
+                format!(
+                    "[{}, {}]: the opening direction must not be zero",
+                    d[0], d[1]
+                ),
+            ));
+        }
+        self.length("valve.max_lift", s.valve.max_lift)?;
+        if let Some(u) = s.working_curve.ramp {
+            self.within("working_curve.ramp", u, 0.0, 1.0, true, "")?;
+        }
+        Ok(())
+    }
+
+    /// The segments of a lift curve: their count, durations, targets, and the acceleration
+    /// law's documented rules (control values at most [`MAX_CONTROLS`], one sign change in the
+    /// documented order).
+    fn segments(&self, name: &str, segs: Option<&[SegmentSpec]>) -> Check {
+        let Some(segs) = segs else { return Ok(()) };
+        if segs.len() > MAX_SEGMENTS {
+            return Err(self.error(
+                &format!("{name}.lift.segments"),
+                format!("{} segments: at most {MAX_SEGMENTS}", segs.len()),
+            ));
+        }
+        for (i, sg) in segs.iter().enumerate() {
+            let f = |x: &str| format!("{name}.lift.segments[{i}].{x}");
+            let (duration, to, acc, knots, fall) = match sg {
+                SegmentSpec::Rise {
+                    duration,
+                    to,
+                    acceleration,
+                    knots,
+                    ..
+                } => (*duration, *to, acceleration, knots, false),
+                SegmentSpec::Fall {
+                    duration,
+                    to,
+                    acceleration,
+                    knots,
+                    ..
+                } => (*duration, *to, acceleration, knots, true),
+                SegmentSpec::Plateau { duration } | SegmentSpec::Dwell { duration } => {
+                    (*duration, None, &None, &None, false)
+                }
+            };
+            if !(duration.is_finite() && duration > 0.0 && duration <= 360.0) {
+                return Err(self.error(
+                    &f("duration"),
+                    format!("{duration}°: must be a finite angle in (0°, 360°]"),
+                ));
+            }
+            if let Some(t) = to {
+                self.within(&f("to"), t, 0.0, MAX_MM, false, " mm")?;
+            }
+            for (key, v) in [("acceleration", acc), ("knots", knots)] {
+                if let Some(v) = v {
+                    if v.len() > MAX_CONTROLS {
+                        return Err(self.error(
+                            &f(key),
+                            format!("{} values: at most {MAX_CONTROLS}", v.len()),
+                        ));
+                    }
+                    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                        return Err(
+                            self.error(&f(key), format!("value {k} is {}: must be finite", v[k]))
+                        );
+                    }
+                }
+            }
+            if let Some(a) = acc {
+                self.one_sign_change(&f("acceleration"), a, fall)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The documented rule of the acceleration law: a rise is positive first, then negative; a
+    /// fall negative first, then positive — one part of each sign (zeros between them allowed).
+    fn one_sign_change(&self, field: &str, a: &[f64], fall: bool) -> Check {
+        let signs: Vec<bool> = a.iter().filter(|x| **x != 0.0).map(|x| *x > 0.0).collect();
+        let changes = signs.windows(2).filter(|w| w[0] != w[1]).count();
+        let first_positive = signs.first().copied().unwrap_or(!fall);
+        let (what, want_first) = if fall {
+            (
+                "a fall is negative first (at the top), then positive",
+                false,
+            )
+        } else {
+            ("a rise is positive first, then negative", true)
+        };
+        if changes > 1 || (changes == 1 && first_positive != want_first) {
+            return Err(self.error(
+                field,
+                format!(
+                    "the control values change sign {changes} time(s){}: {what}, one part of \
+                     each sign",
+                    if changes == 1 {
+                        " in the wrong order"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn validate_settings(&self) -> Check {
+        let s = &self.spec;
+        if !step_ok(s.synthesis.step, MAX_SYNTHESIS_STEP_DEG) {
+            return Err(self.error(
+                "synthesis.step",
+                format!(
+                    "{}°: must divide 360° and lie in [{MIN_STEP_DEG}°, {MAX_SYNTHESIS_STEP_DEG}°]",
+                    s.synthesis.step
+                ),
+            ));
+        }
+        let sim = &s.simulation;
+        if !step_ok(sim.step, MAX_SIMULATION_STEP_DEG) {
+            return Err(self.error(
+                "simulation.step",
+                format!(
+                    "{}°: must divide 360° and lie in [{MIN_STEP_DEG}°, {MAX_SIMULATION_STEP_DEG}°]",
+                    sim.step
+                ),
+            ));
+        }
+        self.within(
+            "simulation.threshold",
+            sim.threshold,
+            0.0,
+            MAX_MM,
+            true,
+            " mm",
+        )?;
+        if !(sim.phase_step.is_finite() && sim.phase_step > 0.0) {
+            return Err(self.error(
+                "simulation.phase_step",
+                format!("{}°: must be a positive angle", sim.phase_step),
+            ));
+        }
+        if let Some(p) = sim.phase {
+            sweep_count(p, sim.phase_step).map_err(|r| self.error("simulation.phase", r))?;
+        }
+        let x = &s.export;
+        let (lo, hi) = TOLERANCE_MM;
+        self.within("export.tolerance", x.tolerance, lo, hi, false, " mm")?;
+        if !matches!(x.format.to_ascii_lowercase().as_str(), "r12" | "r2000") {
+            return Err(self.error(
+                "export.format",
+                format!("unknown DXF version \"{}\" (use r12 or r2000)", x.format),
+            ));
+        }
+        let o = &s.optimise;
+        if let Some(ev) = o.event {
+            self.within("optimise.event", ev, 0.0, 360.0, false, "°")?;
+            if ev == 0.0 {
+                return Err(self.error("optimise.event", "0°: must be a positive angle"));
+            }
+        }
+        for (f, n) in [
+            ("optimise.positive_intervals", o.positive_intervals),
+            ("optimise.negative_intervals", o.negative_intervals),
+        ] {
+            if let Some(n) = n {
+                if !(2..=64).contains(&n) {
+                    return Err(
+                        self.error(f, format!("{n} knot intervals: each lobe needs 2 to 64"))
+                    );
+                }
+            }
+        }
+        if let Some(r) = o.min_pitch_radius {
+            self.length("optimise.min_pitch_radius", r)?;
+        }
+        if let Some(t) = o.tolerance {
+            self.within("optimise.tolerance", t, 1e-15, 0.1, false, "")?;
+        }
+        Ok(())
+    }
+
+    /// `[limits]`: every bound finite and of its sign (a NaN, infinite or wrong-sign bound
+    /// would pass or fail everything).
+    fn validate_limits(&self) -> Check {
+        let l = &self.spec.limits;
+        let pos = |f: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(self.error(f, format!("{v}{unit}: must be a finite positive bound")))
+            }
+        };
+        let nonneg = |f: &str, v: f64, unit: &str| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(self.error(f, format!("{v}{unit}: must be a finite bound ≥ 0")))
+            }
+        };
+        pos("limits.acc_max", l.acc_max, " mm/rad²")?;
+        if !(l.acc_min.is_finite() && l.acc_min < 0.0) {
+            return Err(self.error(
+                "limits.acc_min",
+                format!(
+                    "{} mm/rad²: must be a finite negative bound (the most negative acceleration)",
+                    l.acc_min
+                ),
+            ));
+        }
+        pos("limits.jerk_max", l.jerk_max, " mm/rad³")?;
+        nonneg("limits.unwanted_lift", l.unwanted_lift, " mm")?;
+        nonneg("limits.undercut_margin", l.undercut_margin, " mm")?;
+        pos("limits.wire_radius", l.wire_radius, " mm")?;
+        nonneg("limits.spark_gap", l.spark_gap, " mm")?;
+        for (f, v) in [
+            ("limits.pressure_angle_cam", l.pressure_angle_cam),
+            (
+                "limits.pressure_angle_eccentric",
+                l.pressure_angle_eccentric,
+            ),
+            ("limits.pressure_angle_rocker", l.pressure_angle_rocker),
+        ] {
+            self.within(f, v, 0.0, 90.0, true, "°")?;
+        }
+        nonneg("limits.clearance", l.clearance, " mm")?;
+        if let Some(st) = l.phase_step {
+            pos("limits.phase_step", st, "°")?;
+        }
+        if let Some(p) = l.phase {
+            let st = l.phase_step.unwrap_or(self.spec.simulation.phase_step);
+            sweep_count(p, st).map_err(|r| self.error("limits.phase", r))?;
+        }
+        Ok(())
+    }
+}
