@@ -27,7 +27,29 @@ use std::path::Path;
 pub(crate) fn export_error(loaded: &Loaded, e: ExportError) -> AppError {
     match e {
         ExportError::Field { field, reason } => AppError::from(loaded.error(field, reason)),
-        e => AppError(e.to_string()),
+        ExportError::Part {
+            what: "lever drawing",
+            source,
+        } => AppError::from(loaded.error(
+            "lever.axle_bore_diameter",
+            format!("lever drawing: {source}"),
+        )),
+        // The contours were checked for undercut before the fit: what is left is a contour too
+        // small or too sharp for the arc fit at this tolerance.
+        ExportError::Step { what, source } if what.contains("arc fit") => {
+            AppError::from(loaded.error(
+                "export.tolerance",
+                format!(
+                    "{what}: {source} (the contour cannot be fitted with tangent arcs at {} mm: \
+                     check the contour's size and curvature in `hvvt check`)",
+                    loaded.spec.export.tolerance
+                ),
+            ))
+        }
+        ExportError::Step { what, source } if what.contains("points") => {
+            AppError(format!("--point-spacing: {what}: {source}"))
+        }
+        e => AppError(format!("{}: {e}", loaded.path.display())),
     }
 }
 

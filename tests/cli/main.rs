@@ -6,6 +6,7 @@
 mod check;
 mod compare;
 mod errors;
+mod fuzz;
 mod optimise;
 mod pipeline;
 mod regression;
