@@ -8,6 +8,7 @@ mod compare;
 mod errors;
 mod fuzz;
 mod optimise;
+mod outputs;
 mod pipeline;
 mod regression;
 mod report;
