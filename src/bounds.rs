@@ -99,19 +99,21 @@ pub fn sweep_count(range: [f64; 2], step: f64) -> Result<usize, String> {
     let [a, b] = range;
     if !(a.is_finite() && b.is_finite() && a.abs() <= 3600.0 && b.abs() <= 3600.0) {
         return Err(format!(
-            "[{a}, {b}]: the ends must be finite angles within ±3600°"
+            "[{a:?}, {b:?}]: the ends must be finite angles within ±3600°"
         ));
     }
     if b < a {
-        return Err(format!("[{a}, {b}] runs backwards (from must be <= to)"));
+        return Err(format!(
+            "[{a:?}, {b:?}] runs backwards (from must be <= to)"
+        ));
     }
     if !(step.is_finite() && step > 0.0) {
-        return Err(format!("step {step}°: must be a positive angle"));
+        return Err(format!("step {step:?}°: must be a positive angle"));
     }
     let n = ((b - a) / step + 1e-9).floor() + 1.0;
     if n > MAX_PHASES as f64 {
         return Err(format!(
-            "{n} members at a step of {step}° over [{a}, {b}]: at most {MAX_PHASES}"
+            "{n} members at a step of {step:?}° over [{a:?}, {b:?}]: at most {MAX_PHASES}"
         ));
     }
     Ok(n as usize)
@@ -127,7 +129,7 @@ impl Loaded {
         } else {
             Err(self.error(
                 field,
-                format!("{v} mm: must be a positive length of at most {MAX_MM} mm"),
+                format!("{v:?} mm: must be a positive length of at most {MAX_MM} mm"),
             ))
         }
     }
@@ -140,7 +142,7 @@ impl Loaded {
             Err(self.error(
                 field,
                 format!(
-                    "[{}, {}]: coordinates must be finite, within ±{MAX_MM} mm",
+                    "[{:?}, {:?}]: coordinates must be finite, within ±{MAX_MM} mm",
                     p[0], p[1]
                 ),
             ))
@@ -161,7 +163,7 @@ impl Loaded {
             let (l, r) = if open { ("(", ")") } else { ("[", "]") };
             Err(self.error(
                 field,
-                format!("{v}{unit}: must be a finite number in {l}{lo}, {hi}{r}{unit}"),
+                format!("{v:?}{unit}: must be a finite number in {l}{lo}, {hi}{r}{unit}"),
             ))
         }
     }
@@ -333,7 +335,7 @@ impl Loaded {
             if !(duration.is_finite() && duration > 0.0 && duration <= 360.0) {
                 return Err(self.error(
                     &f("duration"),
-                    format!("{duration}°: must be a finite angle in (0°, 360°]"),
+                    format!("{duration:?}°: must be a finite angle in (0°, 360°]"),
                 ));
             }
             if let Some(t) = to {
@@ -398,7 +400,7 @@ impl Loaded {
             return Err(self.error(
                 "synthesis.step",
                 format!(
-                    "{}°: must divide 360° and lie in [{MIN_STEP_DEG}°, {MAX_SYNTHESIS_STEP_DEG}°]",
+                    "{:?}°: must divide 360° and lie in [{MIN_STEP_DEG}°, {MAX_SYNTHESIS_STEP_DEG}°]",
                     s.synthesis.step
                 ),
             ));
@@ -408,7 +410,7 @@ impl Loaded {
             return Err(self.error(
                 "simulation.step",
                 format!(
-                    "{}°: must divide 360° and lie in [{MIN_STEP_DEG}°, {MAX_SIMULATION_STEP_DEG}°]",
+                    "{:?}°: must divide 360° and lie in [{MIN_STEP_DEG}°, {MAX_SIMULATION_STEP_DEG}°]",
                     sim.step
                 ),
             ));
@@ -475,14 +477,14 @@ impl Loaded {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(self.error(f, format!("{v}{unit}: must be a finite positive bound")))
+                Err(self.error(f, format!("{v:?}{unit}: must be a finite positive bound")))
             }
         };
         let nonneg = |f: &str, v: f64, unit: &str| {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
             } else {
-                Err(self.error(f, format!("{v}{unit}: must be a finite bound ≥ 0")))
+                Err(self.error(f, format!("{v:?}{unit}: must be a finite bound ≥ 0")))
             }
         };
         pos("limits.acc_max", l.acc_max, " mm/rad²")?;
@@ -490,7 +492,7 @@ impl Loaded {
             return Err(self.error(
                 "limits.acc_min",
                 format!(
-                    "{} mm/rad²: must be a finite negative bound (the most negative acceleration)",
+                    "{:?} mm/rad²: must be a finite negative bound (the most negative acceleration)",
                     l.acc_min
                 ),
             ));

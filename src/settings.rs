@@ -65,7 +65,7 @@ impl SimSettings {
         if let Some(t) = threshold {
             if !(t.is_finite() && t > 0.0 && t <= bounds::MAX_MM) {
                 return Err(AppError(format!(
-                    "--threshold {t}: must be a positive lift of at most {} mm",
+                    "--threshold {t:?}: must be a positive lift of at most {} mm",
                     bounds::MAX_MM
                 )));
             }
@@ -197,7 +197,7 @@ pub fn drawing_settings(
         let (lo, hi) = bounds::POINT_SPACING_MM;
         if !(d.is_finite() && (lo..=hi).contains(&d)) {
             return Err(AppError(format!(
-                "--point-spacing {d}: must be a chord length in [{lo}, {hi}] mm"
+                "--point-spacing {d:?}: must be a chord length in [{lo}, {hi}] mm"
             )));
         }
     }
@@ -205,7 +205,7 @@ pub fn drawing_settings(
         let (lo, hi) = bounds::TOLERANCE_MM;
         if !(t.is_finite() && (lo..=hi).contains(&t)) {
             return Err(AppError(format!(
-                "--tolerance {t}: must be an arc-fit tolerance in [{lo}, {hi}] mm"
+                "--tolerance {t:?}: must be an arc-fit tolerance in [{lo}, {hi}] mm"
             )));
         }
     }

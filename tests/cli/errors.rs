@@ -150,3 +150,232 @@ fn bad_options_exit_2() {
     );
     fails_cleanly(&["frobnicate"], &out, &["unrecognized"]);
 }
+
+/// Hostile specs and flags of issue 14 (found by hand and by `tests/cli/fuzz.rs`): each exits 2
+/// with a message naming the place and the cause, and writes nothing.
+#[test]
+fn hostile_input_is_refused_with_place_and_cause() {
+    let outline: String = (0..2000)
+        .map(|k| format!("[{}.0, 1.0]", k % 7))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let outline = format!("outline = [{outline}]");
+    // (profile, replacements, command after the spec, needles in stderr, forbidden in stderr)
+    type Case<'a> = (
+        &'a str,
+        Vec<(&'a str, &'a str)>,
+        Vec<&'a str>,
+        Vec<&'a str>,
+        Vec<&'a str>,
+    );
+    let cases: Vec<Case> = vec![
+        (
+            "opening-duration.toml",
+            vec![("center = [-2.0, 53.0]", "center = [-2.0, 53.0, 1.0]")],
+            vec!["synth"],
+            vec!["m.toml:42:", "exactly 2 numbers"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![("phase = [65.0, 140.0]", "phase = [65.0, 140.0, 3.0]")],
+            vec!["synth"],
+            vec!["m.toml:", "exactly 2 numbers"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![(
+                "step = 0.1                     # disk",
+                "step = 1e-9                    # disk",
+            )],
+            vec!["synth"],
+            vec!["m.toml:99:", "synthesis.step", "0.01"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![(
+                "step = 0.1                     # cam",
+                "step = 1e-308                  # cam",
+            )],
+            vec!["check"],
+            vec!["simulation.step", "0.01"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![("tolerance = 0.0002", "tolerance = 100.0")],
+            vec!["synth"],
+            vec!["export.tolerance", "0.1"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![("tolerance = 0.0002", "tolerance = 1e308")],
+            vec!["export"],
+            vec!["export.tolerance"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![("max_lift = 9.0 ", "max_lift = nan ")],
+            vec!["synth"],
+            vec!["m.toml:92:", "valve.max_lift"],
+            vec!["cam.lift"],
+        ),
+        (
+            "opening-duration.toml",
+            vec![("[valve]", "[limits]\nacc_max = nan\n\n[valve]")],
+            vec!["check"],
+            vec!["limits.acc_max", "finite"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![("[valve]", "[limits]\nacc_min = 5.0\n\n[valve]")],
+            vec!["check"],
+            vec!["limits.acc_min", "negative"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![("[valve]", "[limits]\njerk_max = inf\n\n[valve]")],
+            vec!["check"],
+            vec!["limits.jerk_max"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![("[valve]", "[limits]\nphase = [nan, 100.0]\n\n[valve]")],
+            vec!["check"],
+            vec!["m.toml:", "limits.phase"],
+            vec!["--phase"],
+        ),
+        (
+            "opening-duration.toml",
+            vec![(
+                "0.0, -0.9105624298312631, -0.9995400728113574",
+                "0.0, -0.9105624298312631, 0.9995400728113574",
+            )],
+            vec!["synth"],
+            vec!["cam.lift.segments[0].acceleration", "sign"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![(
+                "eccentric_roller = [22.0, 33.0]",
+                "eccentric_roller = [22.0, 33.0]\naxle_bore_diameter = nan",
+            )],
+            vec!["export"],
+            vec!["m.toml:", "lever.axle_bore_diameter"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![(
+                "outline = [[21.0, 36.0], [25.0, 36.0], [25.0, 49.0], [21.0, 49.0]]",
+                &outline,
+            )],
+            vec!["check"],
+            vec!["lever.outline", "1000"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![(
+                "roller_radius = 8.0\nbore_diameter = 17.0           # modular",
+                "roller_radius = nan\nbore_diameter = 17.0           # modular",
+            )],
+            vec!["optimise"],
+            vec!["m.toml:", "cam.roller_radius"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![
+                ("duration = 67.034013", "duration = 20.0"),
+                ("duration = 85.931974", "duration = 132.965987"),
+            ],
+            vec!["synth"],
+            vec!["cam.roller_radius", "undercut", "cam angle"],
+            vec!["arc fit"],
+        ),
+        (
+            "opening-duration.toml",
+            vec![],
+            vec!["simulate", "--step", "-0.1"],
+            vec!["--step -0.1"],
+            vec!["unexpected argument"],
+        ),
+        (
+            "opening-duration.toml",
+            vec![],
+            vec!["simulate", "--phase", "100:100.3:0.05"],
+            vec!["--phase", "lift_phase_100.0.csv"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![],
+            vec!["simulate", "--phase", "0:1e308:1e-300"],
+            vec!["--phase", "3600"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![],
+            vec!["simulate", "--threshold", "-inf"],
+            vec!["--threshold"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![],
+            vec!["export", "--point-spacing", "1e-9"],
+            vec!["--point-spacing", "0.001"],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![],
+            vec!["export", "--tolerance", "1e308"],
+            vec!["--tolerance"],
+            vec![],
+        ),
+        (
+            "univalve.toml",
+            vec![("offset = [-1.7, 2.95]", "offset = [0.0, 0.0]")],
+            vec!["synth"],
+            vec!["eccentric.offset", "eccentricity"],
+            vec![],
+        ),
+    ];
+    for (name, reps, cmd, needles, forbidden) in cases {
+        let d = tempfile::tempdir().unwrap();
+        let mut src = std::fs::read_to_string(profile(name)).unwrap();
+        for (from, to) in &reps {
+            assert!(src.contains(from), "{name} has no {from:?}");
+            src = src.replacen(from, to, 1);
+        }
+        let spec = d.path().join("m.toml");
+        std::fs::write(&spec, src).unwrap();
+        let out = d.path().join("out");
+        let mut args: Vec<&str> = vec![cmd[0], spec.to_str().unwrap()];
+        args.extend(&cmd[1..]);
+        match cmd[0] {
+            "check" | "optimise" => {}
+            "export" => args.extend(["--dxf", out.to_str().unwrap()]),
+            _ => args.extend(["-o", out.to_str().unwrap()]),
+        }
+        fails_cleanly(&args, &out, &needles);
+        if forbidden.is_empty() {
+            continue;
+        }
+        let err = String::from_utf8_lossy(&hvvt(&args).stderr).into_owned();
+        for f in forbidden {
+            assert!(!err.contains(f), "{f:?} in: {err}");
+        }
+    }
+}
