@@ -364,30 +364,22 @@ impl Loaded {
     }
 
     /// The documented rule of the acceleration law: a rise is positive first, then negative; a
-    /// fall negative first, then positive — one part of each sign (zeros between them allowed).
+    /// fall negative first, then positive — one part of each sign (zeros between them allowed);
+    /// more than one sign change is refused here, the wrong order by the law itself.
     fn one_sign_change(&self, field: &str, a: &[f64], fall: bool) -> Check {
         let signs: Vec<bool> = a.iter().filter(|x| **x != 0.0).map(|x| *x > 0.0).collect();
         let changes = signs.windows(2).filter(|w| w[0] != w[1]).count();
-        let first_positive = signs.first().copied().unwrap_or(!fall);
-        let (what, want_first) = if fall {
-            (
-                "a fall is negative first (at the top), then positive",
-                false,
-            )
+        let what = if fall {
+            "a fall is negative first (at the top), then positive"
         } else {
-            ("a rise is positive first, then negative", true)
+            "a rise is positive first, then negative"
         };
-        if changes > 1 || (changes == 1 && first_positive != want_first) {
+        // One change in the wrong order is the law's own error (its areas cannot close).
+        if changes > 1 {
             return Err(self.error(
                 field,
                 format!(
-                    "the control values change sign {changes} time(s){}: {what}, one part of \
-                     each sign",
-                    if changes == 1 {
-                        " in the wrong order"
-                    } else {
-                        ""
-                    }
+                    "the control values change sign {changes} times: {what}, one part of each sign"
                 ),
             ));
         }
