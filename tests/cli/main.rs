@@ -6,8 +6,10 @@
 mod check;
 mod compare;
 mod errors;
+mod fuzz;
 mod loads;
 mod optimise;
+mod outputs;
 mod pipeline;
 mod readme;
 mod regression;
