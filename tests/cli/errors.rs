@@ -169,11 +169,28 @@ fn hostile_input_is_refused_with_place_and_cause() {
         Vec<&'a str>,
     );
     let cases: Vec<Case> = vec![
+        // Found by the fuzz test (seed 14, case 114): a 1e308 kg valve overflowed every force
+        // to inf; every loads magnitude is now bounded (1e6 in its unit).
+        // Seed 14, case 142: a 1e-308 mm rocker-roller contact divided the Hertz pressure to inf.
+        (
+            "opening-duration.toml",
+            vec![("rocker_roller = 8.0", "rocker_roller = 1e-308")],
+            vec!["check"],
+            vec!["m.toml:@:", "loads.widths.rocker_roller", "contact width"],
+            vec![],
+        ),
+        (
+            "univalve.toml",
+            vec![("valve_mass = 0.045", "valve_mass = 1e308")],
+            vec!["check"],
+            vec!["m.toml:@:", "loads.valve.valve_mass", "at most"],
+            vec![],
+        ),
         (
             "opening-duration.toml",
             vec![("center = [-2.0, 53.0]", "center = [-2.0, 53.0, 1.0]")],
             vec!["synth"],
-            vec!["m.toml:42:", "exactly 2 numbers"],
+            vec!["m.toml:@:", "exactly 2 numbers"],
             vec![],
         ),
         (
@@ -190,7 +207,7 @@ fn hostile_input_is_refused_with_place_and_cause() {
                 "step = 1e-9                    # disk",
             )],
             vec!["synth"],
-            vec!["m.toml:99:", "synthesis.step", "0.01"],
+            vec!["m.toml:@:", "synthesis.step", "0.01"],
             vec![],
         ),
         (
@@ -221,7 +238,7 @@ fn hostile_input_is_refused_with_place_and_cause() {
             "opening-duration.toml",
             vec![("max_lift = 9.0 ", "max_lift = nan ")],
             vec!["synth"],
-            vec!["m.toml:92:", "valve.max_lift"],
+            vec!["m.toml:@:", "valve.max_lift"],
             vec!["cam.lift"],
         ),
         (
@@ -355,10 +372,26 @@ fn hostile_input_is_refused_with_place_and_cause() {
     for (name, reps, cmd, needles, forbidden) in cases {
         let d = tempfile::tempdir().unwrap();
         let mut src = std::fs::read_to_string(profile(name)).unwrap();
+        // `m.toml:@:` in a needle stands for the line of the first replacement, so the cases
+        // do not break when a profile grows.
+        let first_line = reps.first().map_or(0, |(from, _)| {
+            src[..src.find(from).unwrap_or(0)].matches('\n').count() + 1
+        });
         for (from, to) in &reps {
             assert!(src.contains(from), "{name} has no {from:?}");
             src = src.replacen(from, to, 1);
         }
+        let located = format!("m.toml:{first_line}:");
+        let needles: Vec<&str> = needles
+            .iter()
+            .map(|n| {
+                if *n == "m.toml:@:" {
+                    located.as_str()
+                } else {
+                    n
+                }
+            })
+            .collect();
         let spec = d.path().join("m.toml");
         std::fs::write(&spec, src).unwrap();
         let out = d.path().join("out");

@@ -136,17 +136,17 @@ fn bad_loads_fields_are_located_and_nothing_is_written() {
         (
             "valve_mass = 0.045",
             "valve_mass = -0.045",
-            ":143:14: loads.valve.valve_mass: must be finite and > 0 kg",
+            ":143:14: loads.valve.valve_mass: must be finite, > 0 and at most 1e6 kg",
         ),
         (
             "preload = -200.0, rate = 8.0",
             "preload = -200.0, rate = -8.0",
-            "loads.lever_springs[1].rate: must be finite and ≥ 0 N/mm",
+            "loads.lever_springs[1].rate: must be finite, ≥ 0 and at most 1e6 N/mm",
         ),
         (
             "pad = 6.0",
             "pad = 0.0",
-            "loads.widths.pad: must be finite and > 0 mm",
+            "loads.widths.pad: must be a contact width of 0.01 mm",
         ),
         (
             "speed = [500.0, 2500.0]",
@@ -161,7 +161,7 @@ fn bad_loads_fields_are_located_and_nothing_is_written() {
         (
             "min_force = 50.0",
             "min_force = -1.0",
-            "loads.limits.min_force: must be finite and ≥ 0 N",
+            "loads.limits.min_force: must be finite, ≥ 0 and at most 1e6 N",
         ),
         (
             "spring = { preload = 250.0, rate = 30.0 }",

@@ -259,33 +259,60 @@ fn bad(field: impl Into<String>, reason: impl Into<String>) -> KinematicsError {
     }
 }
 
+/// The largest magnitude any loads input may have in its own unit (kg, kg·mm², N, N/mm, N·m,
+/// mm, MPa, m/s²): far beyond any valve train, and small enough that every product the solve
+/// forms (mass × ω² × lift, force × lever arm) stays finite.
+pub const MAX_MAGNITUDE: f64 = 1e6;
+
 fn positive(field: &str, v: f64, unit: &str) -> Result<(), KinematicsError> {
-    if v.is_finite() && v > 0.0 {
+    if v.is_finite() && v > 0.0 && v <= MAX_MAGNITUDE {
         Ok(())
     } else {
         Err(bad(
             field,
-            format!("must be finite and > 0 {unit}, got {v}"),
+            format!("must be finite, > 0 and at most {MAX_MAGNITUDE:e} {unit}, got {v}"),
         ))
     }
 }
 
 fn non_negative(field: &str, v: f64, unit: &str) -> Result<(), KinematicsError> {
-    if v.is_finite() && v >= 0.0 {
+    if v.is_finite() && (0.0..=MAX_MAGNITUDE).contains(&v) {
         Ok(())
     } else {
         Err(bad(
             field,
-            format!("must be finite and ≥ 0 {unit}, got {v}"),
+            format!("must be finite, ≥ 0 and at most {MAX_MAGNITUDE:e} {unit}, got {v}"),
         ))
     }
 }
 
-fn finite_point(field: &str, p: Point) -> Result<(), KinematicsError> {
-    if p.is_finite() {
+/// The narrowest contact width accepted, mm: below it the Hertz pressure of any real force is
+/// beyond every material (and a width of 1e-308 would divide it to infinity).
+pub const MIN_WIDTH: f64 = 0.01;
+
+fn width(field: &str, v: f64) -> Result<(), KinematicsError> {
+    if v.is_finite() && (MIN_WIDTH..=MAX_MAGNITUDE).contains(&v) {
         Ok(())
     } else {
-        Err(bad(field, "must be finite coordinates in mm"))
+        Err(bad(
+            field,
+            format!("must be a contact width of {MIN_WIDTH} mm to {MAX_MAGNITUDE:e} mm, got {v}"),
+        ))
+    }
+}
+
+fn bounded(v: f64) -> bool {
+    v.is_finite() && v.abs() <= MAX_MAGNITUDE
+}
+
+fn finite_point(field: &str, p: Point) -> Result<(), KinematicsError> {
+    if bounded(p.x) && bounded(p.y) {
+        Ok(())
+    } else {
+        Err(bad(
+            field,
+            format!("must be finite coordinates within ±{MAX_MAGNITUDE:e} mm"),
+        ))
     }
 }
 
@@ -331,7 +358,7 @@ impl LoadsInput {
                     ));
                 }
                 for (i, w) in lift.windows(2).enumerate() {
-                    if !(w[1] > w[0]) || !w[1].is_finite() {
+                    if !(w[1] > w[0]) || !bounded(w[1]) {
                         return Err(bad(
                             format!("loads.valve.spring.table[{}]", i + 1),
                             format!(
@@ -382,24 +409,30 @@ impl LoadsInput {
                             "coincides with the lever point: the spring has no direction",
                         ));
                     }
-                    if !preload.is_finite() {
-                        return Err(bad(f("preload"), "must be a finite force in N"));
+                    if !bounded(preload) {
+                        return Err(bad(
+                            f("preload"),
+                            format!("must be a finite force within ±{MAX_MAGNITUDE:e} N"),
+                        ));
                     }
                     non_negative(&f("rate"), rate, "N/mm")?;
                 }
                 LeverSpring::Torsion { preload, rate } => {
-                    if !preload.is_finite() {
-                        return Err(bad(f("preload"), "must be a finite torque in N·m"));
+                    if !bounded(preload) {
+                        return Err(bad(
+                            f("preload"),
+                            format!("must be a finite torque within ±{MAX_MAGNITUDE:e} N·m"),
+                        ));
                     }
                     non_negative(&f("rate"), rate, "N·m/rad")?;
                 }
             }
         }
         let w = &self.widths;
-        positive("loads.widths.cam_roller", w.cam_roller, "mm")?;
-        positive("loads.widths.eccentric_roller", w.eccentric_roller, "mm")?;
-        positive("loads.widths.rocker_roller", w.rocker_roller, "mm")?;
-        positive("loads.widths.pad", w.pad, "mm")?;
+        width("loads.widths.cam_roller", w.cam_roller)?;
+        width("loads.widths.eccentric_roller", w.eccentric_roller)?;
+        width("loads.widths.rocker_roller", w.rocker_roller)?;
+        width("loads.widths.pad", w.pad)?;
         let m = &self.materials;
         for (name, mat) in [
             ("cam", m.cam),
@@ -439,7 +472,7 @@ impl LoadsInput {
             )?;
         }
         if let Some(g) = self.gravity {
-            if !(g.x.is_finite() && g.y.is_finite()) {
+            if !(bounded(g.x) && bounded(g.y)) {
                 return Err(bad("loads.gravity", "must be a finite vector in m/s²"));
             }
         }

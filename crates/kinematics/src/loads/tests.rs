@@ -696,7 +696,7 @@ fn validation_names_the_field() {
     let e = i.validate().unwrap_err();
     assert_eq!(
         e.to_string(),
-        "loads.valve.valve_mass: must be finite and > 0 kg, got 0"
+        "loads.valve.valve_mass: must be finite, > 0 and at most 1e6 kg, got 0"
     );
     let mut i = reference_loads();
     i.lever_springs[1] = LeverSpring::Linear {
