@@ -142,10 +142,14 @@ fn every_profile_synthesises_simulates_and_checks() {
 #[test]
 fn at_equal_partial_lift_univalve_opens_longer_than_the_lift_reduction_design() {
     // The paper's Figure 13 comparison at 2 mm partial lift: 104 degCA HVVT, 160 UniValve.
+    // Its files go to a temporary directory: tests never write into the checkout.
+    let d = tempfile::tempdir().unwrap();
     let o = hvvt(&[
         "compare",
         profile("lift-reduction.toml").to_str().unwrap(),
         profile("univalve.toml").to_str().unwrap(),
+        "-o",
+        d.path().to_str().unwrap(),
         "--json",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
