@@ -412,3 +412,41 @@ fn hostile_input_is_refused_with_place_and_cause() {
         }
     }
 }
+
+#[test]
+fn layout_errors_say_what_to_change() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("out");
+    // The eccentric mirrored across the lever line P1 → P2 (x = 22): its lift turns the lever
+    // against the cam's, so no eccentric lift closes the zero-lift corners.
+    let spec = variant(
+        d.path(),
+        "center = [45.182219831, 26.788342918]",
+        "center = [-1.182219831, 26.788342918]",
+    );
+    fails_cleanly(
+        &["synth", spec.to_str().unwrap(), "-o", out.to_str().unwrap()],
+        &out,
+        &[
+            "variant.toml:64:10: eccentric.center",
+            "turns the lever against the cam's",
+            "put E on the other side of P2, e.g. mirrored across the lever line at (45.182, 26.788)",
+        ],
+    );
+    // A cam lift the lever cannot follow: where it jams and which parts part company, not two
+    // circles that do not meet.
+    let spec = variant(d.path(), "max_lift = 8.0 ", "max_lift = 30.0 ");
+    let o = hvvt(&["synth", spec.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    fails_cleanly(
+        &["synth", spec.to_str().unwrap(), "-o", out.to_str().unwrap()],
+        &out,
+        &[
+            "variant.toml:51:12: cam.max_lift",
+            "the lever jams along the synthesis motion",
+            "at cam lift 16.680 mm of 30.000 mm",
+            "the lever folds over the eccentric",
+        ],
+    );
+    assert!(!err.contains("do not meet"), "{err}");
+}

@@ -99,6 +99,37 @@ fn step(what: impl Into<String>, source: GeometryError) -> ExportError {
     }
 }
 
+/// Where on a disk an arc fit gave up, as the disk angle a user finds in the contour table and
+/// the contour's radius of curvature there (the design-level cause: a bend too sharp for
+/// tangent arcs at the tolerance); empty when the failure carries no place.
+fn where_fit_failed(p: &DiskProfile, e: &GeometryError) -> String {
+    let GeometryError::NoConvergence { hint: psi, .. } = *e else {
+        return String::new();
+    };
+    let turn = std::f64::consts::TAU;
+    let nearest = p.samples.iter().min_by(|a, b| {
+        let da = (a.psi - psi)
+            .rem_euclid(turn)
+            .min((psi - a.psi).rem_euclid(turn));
+        let db = (b.psi - psi)
+            .rem_euclid(turn)
+            .min((psi - b.psi).rem_euclid(turn));
+        da.total_cmp(&db)
+    });
+    let Some(sample) = nearest else {
+        return String::new();
+    };
+    let bend = format!(
+        "contour radius of curvature {:.4} mm there",
+        p.contour_radius_of_curvature(psi)
+    );
+    format!(
+        " near {} angle {:.2}° ({bend})",
+        p.which.name(),
+        sample.angle.to_degrees()
+    )
+}
+
 /// A disk's contour as a table (one row per synthesis sample, in the order of increasing polar
 /// angle: the contour runs counter-clockwise): contour `x, y` in the disk frame, disk angle,
 /// roller lift, pitch point, outward normal, radius of curvature of contour and pitch curve.
@@ -350,7 +381,12 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
                     curve: &p.pitch,
                     distance: p.roller_radius,
                 };
-                fit_closed(&contour, tol).map_err(|e| step(format!("{name} contour arc fit"), e))?
+                fit_closed(&contour, tol).map_err(|e| {
+                    step(
+                        format!("{name} contour arc fit{}", where_fit_failed(p, &e)),
+                        e,
+                    )
+                })?
             }
         };
         // Angle zero of the lift curve: where the roller sits at disk angle 0, seen from the shaft
@@ -511,5 +547,66 @@ fn circle_path(center: Point, radius: f64) -> ArcPath {
         ],
         closed: true,
         max_deviation: 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hvvt_geometry::PolarCurve;
+
+    /// A pitch circle of radius 24 mm turned so that disk angle θ sits at polar angle θ + 30°:
+    /// the place named must be the disk angle, not the polar angle the fitter reports.
+    fn circle_disk() -> DiskProfile {
+        let n = 72;
+        let turn = std::f64::consts::TAU;
+        let off = 30f64.to_radians();
+        let samples: Vec<PitchSample> = (0..n)
+            .map(|k| {
+                let angle = k as f64 * turn / n as f64;
+                PitchSample {
+                    angle,
+                    lift: 0.0,
+                    psi: angle + off,
+                    rho: 24.0,
+                }
+            })
+            .collect();
+        let psis: Vec<f64> = samples.iter().map(|s| s.psi).collect();
+        let rhos = vec![24.0; n];
+        DiskProfile {
+            which: Which::Cam,
+            pitch: PolarCurve::new(&psis, &rhos).expect("circle"),
+            roller_radius: 8.0,
+            sense: Sense::Ccw,
+            samples,
+            min_convex_pitch_radius: (24.0, 0.0),
+            undercut: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_failed_fit_is_placed_at_the_disk_angle_with_its_bend() {
+        let e = GeometryError::NoConvergence {
+            hint: 130f64.to_radians(),
+            last: 131f64.to_radians(),
+            residual: 1.0,
+            iterations: 3,
+        };
+        let at = where_fit_failed(&circle_disk(), &e);
+        assert_eq!(
+            at, " near cam angle 100.00° (contour radius of curvature 16.0000 mm there)",
+            "{at}"
+        );
+        // Wrapped across 2π: polar angle 25° is disk angle 355°.
+        let e = GeometryError::NoConvergence {
+            hint: (25f64 + 360.0).to_radians(),
+            last: 0.0,
+            residual: 1.0,
+            iterations: 1,
+        };
+        assert!(where_fit_failed(&circle_disk(), &e).contains("cam angle 355.00°"));
+        let e = GeometryError::InvalidArgument("x");
+        assert_eq!(where_fit_failed(&circle_disk(), &e), "");
     }
 }

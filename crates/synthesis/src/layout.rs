@@ -406,10 +406,13 @@ impl Layout {
         layout
             .p1_at(0.0)
             .map_err(|e| SynthesisError::layout("guide", e.to_string()))?;
-        layout.p1_at(layout.cam.max_lift).map_err(|e| {
+        layout.p1_at(layout.cam.max_lift).map_err(|_| {
             SynthesisError::layout(
                 "cam.max_lift",
-                format!("the lever jams at full cam lift: {e}"),
+                format!(
+                    "the lever jams at full cam lift: {}",
+                    layout.jam_reason(layout.cam.max_lift, 0.0)
+                ),
             )
         })?;
         if let Some(se) = stat {
@@ -706,6 +709,85 @@ impl Layout {
         (p3 - self.p1).angle()
     }
 
+    /// Which circle pair fails when the lever cannot reach cam lift `h1` and eccentric lift
+    /// `h2`, said in the layout's terms (what parts, how far apart, what to change) rather than
+    /// as two circles that do not meet.
+    pub fn jam_reason(&self, h1: f64, h2: f64) -> String {
+        let r_cam = self.cam.base_pitch_radius() + h1;
+        let p1 = match self.p1_at(h1) {
+            Ok(p1) => p1,
+            Err(_) => {
+                let d = self.cam.center.distance(self.guide.center);
+                let how = if d > r_cam + self.guide.radius {
+                    "the cam roller is lifted off the guide"
+                } else {
+                    "the cam's lift circle and the guide lie one inside the other"
+                };
+                return format!(
+                    "at {h1:.3} mm of cam lift the cam roller centre P1 must lie {r_cam:.3} mm from C \
+                     and on the guide ({:.3} mm about ({:.3}, {:.3}), {d:.3} mm from C): {how}; reduce \
+                     cam.max_lift or move the guide so that it crosses the cam's lift circles",
+                    self.guide.radius, self.guide.center.x, self.guide.center.y
+                );
+            }
+        };
+        let arm = self.axle_distance();
+        let r_ecc = self.eccentric.base_pitch_radius() + h2;
+        let d = p1.distance(self.eccentric.center);
+        if self.p2_at(p1, h2).is_ok() {
+            return format!("the lever reaches cam lift {h1:.3} mm and eccentric lift {h2:.3} mm");
+        }
+        let how = if d > arm + r_ecc {
+            format!(
+                "P1 is then {d:.3} mm from E, more than the lever arm P1→P2 ({arm:.3} mm) plus the \
+                 eccentric's pitch radius ({r_ecc:.3} mm): the cam's lift pulls the lever off the \
+                 eccentric; move E towards where P1 goes, lengthen the lever arm, or reduce cam.max_lift"
+            )
+        } else {
+            format!(
+                "P1 is then {d:.3} mm from E, closer than the difference of the lever arm P1→P2 \
+                 ({arm:.3} mm) and the eccentric's pitch radius ({r_ecc:.3} mm): the lever folds over \
+                 the eccentric; move E away from P1's path or reduce the lifts"
+            )
+        };
+        format!(
+            "at cam lift {h1:.3} mm P1 moves to ({:.3}, {:.3}) and the eccentric roller at lift \
+             {h2:.3} mm can no longer sit on the lever: {how}",
+            p1.x, p1.y
+        )
+    }
+
+    /// Angle between the eccentric's line of action on P2 (E → P2) and the lever normal at P2,
+    /// rad in [0, π/2]: 0 when the eccentric pushes P2 square to the lever P1 → P2, where its
+    /// lift turns the lever most.
+    fn eccentric_action_angle(&self) -> f64 {
+        let lever = (self.p2 - self.p1).normalize();
+        let action = (self.p2 - self.eccentric.center).normalize();
+        lever.dot(action).abs().clamp(0.0, 1.0).asin()
+    }
+
+    /// Why an eccentric on this side of the lever cannot close the zero-lift corners, and where
+    /// its centre would work: mirrored across the lever line P1 → P2, its lift turns the lever
+    /// the other way (the turning comes from the component of E → P2 across the lever).
+    fn wrong_side_reason(&self, f0: f64, slope: f64) -> String {
+        let d = (self.p2 - self.p1).normalize();
+        let e = self.eccentric.center - self.p1;
+        let mirrored = self.p1 + d * (2.0 * d.dot(e)) - e;
+        let side = if d.cross(e) > 0.0 { "left" } else { "right" };
+        format!(
+            "no eccentric lift closes the zero-lift corners: with E ({:.3}, {:.3}) on the {side} \
+             of the lever line P1 → P2 the eccentric's lift turns the lever against the cam's (the \
+             roller moves {:.3}°/mm away from the {:.3}° the corners need, instead of towards it); \
+             put E on the other side of P2, e.g. mirrored across the lever line at ({:.3}, {:.3})",
+            self.eccentric.center.x,
+            self.eccentric.center.y,
+            (slope.abs()).to_degrees(),
+            f0.abs().to_degrees(),
+            mirrored.x,
+            mirrored.y,
+        )
+    }
+
     /// The eccentric maximum lift H2 that puts the rocker roller at the same point of the
     /// working curve at both zero-lift corners, (h1 = 0, h2 = H2) and (h1 = H1, h2 = 0)
     /// (DESIGN §3.2).
@@ -719,10 +801,13 @@ impl Layout {
     ///
     /// No eccentric lift closes the corners, or the lever jams on the way.
     pub fn corner_eccentric_lift(&self) -> Result<f64, SynthesisError> {
-        let pose_b = self.pose_at(self.cam.max_lift, 0.0).map_err(|e| {
+        let pose_b = self.pose_at(self.cam.max_lift, 0.0).map_err(|_| {
             SynthesisError::layout(
                 "cam.max_lift",
-                format!("the lever jams at full cam lift: {e}"),
+                format!(
+                    "the lever jams at full cam lift: {}",
+                    self.jam_reason(self.cam.max_lift, 0.0)
+                ),
             )
         })?;
         let target = self.roller_angle_in_lever(&pose_b);
@@ -744,16 +829,46 @@ impl Layout {
             ));
         }
         let step = 0.05 * self.eccentric.base_pitch_radius().max(self.cam.max_lift);
+        let h_probe = step * 0.1;
+        // Which way a little eccentric lift turns the roller, before scanning: a layout whose
+        // eccentric turns the lever against the cam's lift never closes the corners, and the
+        // scan would only find the jam far away, saying nothing about the cause.
+        let f_probe = f(h_probe).map_err(|e| {
+            SynthesisError::layout(
+                "eccentric.center",
+                format!(
+                    "the lever jams as soon as the eccentric lifts ({h_probe:.3} mm: {e}): the \
+                     eccentric roller cannot move away from E along its lever circle about P1"
+                ),
+            )
+        })?;
+        if (f_probe - f0) * f0 >= 0.0 {
+            return Err(SynthesisError::layout(
+                "eccentric.center",
+                self.wrong_side_reason(f0, (f_probe - f0) / h_probe),
+            ));
+        }
         let (mut lo, mut flo) = (0.0, f0);
         let mut hi = f64::NAN;
         for k in 1..=400 {
+            // k·step·0.1 exactly as before: the bracket (and so the root's last bits) stays put.
             let h = k as f64 * step * 0.1;
             let fh = match f(h) {
                 Ok(v) => v,
                 Err(e) => {
                     return Err(SynthesisError::layout(
-                        "eccentric",
-                        format!("no eccentric lift up to {h:.3} mm closes the zero-lift corners before the lever jams ({e})"),
+                        "eccentric.center",
+                        format!(
+                            "no eccentric lift closes the zero-lift corners: the eccentric turns the \
+                             lever the right way but has turned the roller only {:.3}° of the {:.3}° \
+                             the cam's full lift turns it when the lever jams at {h:.3} mm of \
+                             eccentric lift ({e}); bring E's line of action on P2 closer to \
+                             perpendicular to the lever P1→P2 (today {:.1}° from it), or lengthen \
+                             the lever arm P1→P2, or reduce cam.max_lift",
+                            (f0 - flo).abs().to_degrees(),
+                            f0.abs().to_degrees(),
+                            self.eccentric_action_angle().to_degrees(),
+                        ),
                     ))
                 }
             };
@@ -766,8 +881,14 @@ impl Layout {
         }
         if hi.is_nan() {
             return Err(SynthesisError::layout(
-                "eccentric",
-                "no eccentric lift closes the zero-lift corners: the eccentric turns the lever the wrong way or too little",
+                "eccentric.center",
+                format!(
+                    "no eccentric lift up to {:.3} mm closes the zero-lift corners: the eccentric \
+                     turns the roller only {:.3}° of the {:.3}° the cam's full lift turns it",
+                    400.0 * h_probe,
+                    (f0 - flo).abs().to_degrees(),
+                    f0.abs().to_degrees()
+                ),
             ));
         }
         let g = |h: f64| {
@@ -822,6 +943,54 @@ pub(crate) mod tests {
             transfer: Transfer::Linear,
             static_eccentric: None,
         }
+    }
+
+    /// The reference with the eccentric centre moved to `e`, its base radius kept so that P2
+    /// stays on the base pitch circle.
+    fn with_eccentric_at(e: Point) -> LayoutInput {
+        let mut i = reference_input();
+        i.eccentric.center = e;
+        i.eccentric.base_radius = e.distance(i.p2) - i.eccentric.roller_radius;
+        i
+    }
+
+    #[test]
+    fn an_eccentric_on_the_wrong_side_is_told_where_to_go() {
+        // Mirrored across the lever line x = 22: its lift turns the lever against the cam's.
+        let err = Layout::resolve(&with_eccentric_at(Point::new(-2.0, 33.0)))
+            .err()
+            .expect("no corners can close");
+        let SynthesisError::Layout { field, reason } = err else {
+            panic!("not a layout error: {err:?}")
+        };
+        assert_eq!(field, "eccentric.center");
+        assert!(
+            reason.contains("turns the lever against the cam's"),
+            "{reason}"
+        );
+        assert!(
+            reason.contains("put E on the other side of P2, e.g. mirrored across the lever line at (46.000, 33.000)"),
+            "{reason}"
+        );
+        // The advice works: the suggested centre is the reference, which resolves.
+        assert!(Layout::resolve(&with_eccentric_at(Point::new(46.0, 33.0))).is_ok());
+    }
+
+    #[test]
+    fn a_lever_pulled_off_the_eccentric_says_so() {
+        // E far below and left: at full cam lift P1 leaves the eccentric roller's reach.
+        let err = Layout::resolve(&with_eccentric_at(Point::new(10.0, 12.0)))
+            .err()
+            .expect("jams");
+        let SynthesisError::Layout { field, reason } = err else {
+            panic!("not a layout error: {err:?}")
+        };
+        assert_eq!(field, "cam.max_lift");
+        assert!(
+            reason.contains("pulls the lever off the eccentric"),
+            "{reason}"
+        );
+        assert!(!reason.contains("do not meet"), "{reason}");
     }
 
     #[test]

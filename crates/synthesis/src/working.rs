@@ -137,13 +137,26 @@ impl WorkingCurve {
         for k in 0..=(n + 2 * pad) {
             let u = (k as f64 - pad as f64) / n as f64;
             let (pose, p3) = synthesis_point(layout, u).map_err(|e| {
-                SynthesisError::geometry(
-                    format!(
-                        "working-curve synthesis at cam lift {:.4} mm",
-                        u * layout.cam.max_lift
-                    ),
-                    e,
-                )
+                let h1 = u * layout.cam.max_lift;
+                if layout.static_eccentric.is_none() && layout.synthesis_pose(h1).is_err() {
+                    // The usual cause: a lift too large for the lever's reach. Say which parts
+                    // part company, not which circles.
+                    SynthesisError::layout(
+                        "cam.max_lift",
+                        format!(
+                            "the lever jams along the synthesis motion (cam rising with the \
+                             eccentric at its full lift {:.3} mm) at cam lift {h1:.3} mm of {:.3} mm: {}",
+                            layout.eccentric.max_lift,
+                            layout.cam.max_lift,
+                            layout.jam_reason(h1, layout.eccentric.max_lift)
+                        ),
+                    )
+                } else {
+                    SynthesisError::geometry(
+                        format!("working-curve synthesis at cam lift {h1:.4} mm"),
+                        e,
+                    )
+                }
             })?;
             ts.push(u);
             pts.push(pose.inverse().apply(p3));
