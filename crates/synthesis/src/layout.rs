@@ -958,8 +958,7 @@ pub(crate) mod tests {
     fn an_eccentric_on_the_wrong_side_is_told_where_to_go() {
         // Mirrored across the lever line x = 22: its lift turns the lever against the cam's.
         let err = Layout::resolve(&with_eccentric_at(Point::new(-2.0, 33.0)))
-            .err()
-            .expect("no corners can close");
+            .expect_err("no corners can close");
         let SynthesisError::Layout { field, reason } = err else {
             panic!("not a layout error: {err:?}")
         };
@@ -979,9 +978,7 @@ pub(crate) mod tests {
     #[test]
     fn a_lever_pulled_off_the_eccentric_says_so() {
         // E far below and left: at full cam lift P1 leaves the eccentric roller's reach.
-        let err = Layout::resolve(&with_eccentric_at(Point::new(10.0, 12.0)))
-            .err()
-            .expect("jams");
+        let err = Layout::resolve(&with_eccentric_at(Point::new(10.0, 12.0))).expect_err("jams");
         let SynthesisError::Layout { field, reason } = err else {
             panic!("not a layout error: {err:?}")
         };
