@@ -512,6 +512,31 @@ impl Loaded {
             let st = l.phase_step.unwrap_or(self.spec.simulation.phase_step);
             sweep_count(p, st).map_err(|r| self.error("limits.phase", r))?;
         }
+        if let Some(m) = &l.main_event {
+            nonneg("limits.main_event.unchanged", m.unchanged, " mm")?;
+        }
+        self.validate_engine()
+    }
+
+    /// `[engine]`: a finite TDC cam angle within ±3600° and a known side.
+    fn validate_engine(&self) -> Check {
+        let Some(e) = &self.spec.engine else {
+            return Ok(());
+        };
+        self.within(
+            "engine.tdc_cam_angle",
+            e.tdc_cam_angle,
+            -3600.0,
+            3600.0,
+            false,
+            "°",
+        )?;
+        if !(e.side.eq_ignore_ascii_case("intake") || e.side.eq_ignore_ascii_case("exhaust")) {
+            return Err(self.error(
+                "engine.side",
+                format!("unknown side \"{}\" (use \"intake\" or \"exhaust\")", e.side),
+            ));
+        }
         Ok(())
     }
 }

@@ -56,6 +56,9 @@ pub struct Spec {
     pub limits: LimitsSpec,
     #[serde(default)]
     pub optimise: OptimiseSpec,
+    /// `[engine]`: where this camshaft sits in the engine cycle.
+    #[serde(default)]
+    pub engine: Option<EngineSpec>,
     /// `[loads]` (DESIGN §10), in `spec_loads`.
     #[serde(default)]
     pub loads: Option<crate::spec_loads::LoadsSpec>,
@@ -107,6 +110,27 @@ pub struct LimitsSpec {
     pub phase: Option<[f64; 2]>,
     /// Phase step over that range, degrees. Default `simulation.phase_step`.
     pub phase_step: Option<f64>,
+    /// `[limits.main_event]`: limits on the main event (event 1, the largest).
+    pub main_event: Option<MainEventLimitSpec>,
+}
+
+/// `[limits.main_event]`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MainEventLimitSpec {
+    /// Largest |lift change| of the main event from its lift at the first phase of the range,
+    /// over its lifted interval, mm.
+    pub unchanged: f64,
+}
+
+/// `[engine]`: the gas-exchange TDC as a cam angle of this shaft and the valve it drives.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EngineSpec {
+    /// Cam angle of this shaft at gas-exchange TDC, degrees, in its own sense from its zero.
+    pub tdc_cam_angle: f64,
+    /// `"intake"` or `"exhaust"`.
+    pub side: String,
 }
 
 impl Default for LimitsSpec {
@@ -126,6 +150,7 @@ impl Default for LimitsSpec {
             clearance: l.clearance,
             phase: None,
             phase_step: None,
+            main_event: None,
         }
     }
 }
@@ -145,6 +170,7 @@ impl LimitsSpec {
             pressure_angle_eccentric: self.pressure_angle_eccentric,
             pressure_angle_rocker: self.pressure_angle_rocker,
             clearance: self.clearance,
+            main_event_unchanged: self.main_event.as_ref().map(|m| m.unchanged),
         }
     }
 }
@@ -543,6 +569,19 @@ impl Loaded {
             lever: conv(&self.spec.lever.outline),
             rocker: conv(&self.spec.rocker.outline),
         }
+    }
+
+    /// The engine timing of `[engine]` (validated by `validate`), `None` without it.
+    pub fn engine(&self) -> Option<hvvt_kinematics::EngineTiming> {
+        let e = self.spec.engine.as_ref()?;
+        Some(hvvt_kinematics::EngineTiming {
+            tdc_cam_deg: e.tdc_cam_angle,
+            side: if e.side.eq_ignore_ascii_case("intake") {
+                hvvt_kinematics::Side::Intake
+            } else {
+                hvvt_kinematics::Side::Exhaust
+            },
+        })
     }
 
     /// The limits of `[limits]`.

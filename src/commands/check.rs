@@ -17,9 +17,15 @@ pub fn run(spec: &Path, json: bool) -> Result<ExitCode, AppError> {
     let loaded = Loaded::read(spec)?;
     let ev = evaluate(&loaded, None)?;
     if json {
-        println!("{}", json_report(&loaded.design_id(), &ev));
+        println!(
+            "{}",
+            json_report(&loaded.design_id(), &ev, loaded.engine().as_ref())
+        );
     } else {
-        print!("{}", check_text(&loaded.design_id(), &ev));
+        print!(
+            "{}",
+            check_text(&loaded.design_id(), &ev, loaded.engine().as_ref())
+        );
     }
     Ok(if ev.pass() {
         ExitCode::SUCCESS

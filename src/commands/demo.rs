@@ -37,7 +37,7 @@ pub fn run(output: &Path) -> Result<ExitCode, AppError> {
     for r in &runs {
         out.add(
             output.join(run_file_name(swept, r.summary.phase_deg)),
-            run_table(r).to_csv(),
+            run_table(r, None).to_csv(),
         );
     }
     let summaries: Vec<Summary> = runs.iter().map(|r| r.summary).collect();

@@ -30,6 +30,7 @@ pub fn run(
         name: loaded.spec.design.name.clone(),
         source: loaded.path.display().to_string(),
         limits: loaded.limits(),
+        engine: loaded.engine(),
     };
     let report = design_report(&ev, &meta).map_err(|e| AppError(e.to_string()))?;
     let mut out = Outputs::new();

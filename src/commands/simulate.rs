@@ -3,7 +3,7 @@
 use crate::error::{commit, AppError};
 use crate::settings::SimSettings;
 use crate::spec::Loaded;
-use hvvt_export::summary::{run_file_name, run_table, summary_json, summary_table};
+use hvvt_export::summary::{events_table, run_file_name, run_table, runs_json, summary_table};
 use hvvt_export::table::Outputs;
 use hvvt_kinematics::{simulate_family, Mechanism, Summary, Swept};
 use std::path::Path;
@@ -33,21 +33,25 @@ pub fn run(spec: &Path, output: &Path, flags: &Flags) -> Result<ExitCode, AppErr
     let mech = Mechanism::from_design(&design);
     let runs = simulate_family(&design, &mech, &settings.phases_deg, &settings.options)?;
     let swept = Swept::of(&mech);
+    let timing = loaded.engine();
     let mut out = Outputs::new();
     for r in &runs {
         out.add(
             output.join(run_file_name(swept, r.summary.phase_deg)),
-            run_table(r).to_csv(),
+            run_table(r, timing.as_ref()).to_csv(),
         );
     }
     commit(out)?;
     let summaries: Vec<Summary> = runs.iter().map(|r| r.summary).collect();
+    let threshold = settings.options.threshold;
     if flags.json {
-        println!("{}", summary_json(&summaries, swept));
+        println!("{}", runs_json(&runs, swept, timing.as_ref()));
     } else {
+        print!("{}", summary_table(&summaries, threshold, swept));
+        println!();
         print!(
             "{}",
-            summary_table(&summaries, settings.options.threshold, swept)
+            events_table(&runs, threshold, swept, timing.as_ref())
         );
     }
     Ok(ExitCode::SUCCESS)

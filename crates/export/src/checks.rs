@@ -2,7 +2,8 @@
 //! report, and the JSON document.
 
 use crate::table::to_json;
-use hvvt_kinematics::{Bound, Evaluation, LimitRow, Swept};
+use crate::summary::{events_json, events_table};
+use hvvt_kinematics::{Bound, EngineTiming, Evaluation, LimitRow, Swept};
 use serde_json::json;
 
 fn num(x: Option<f64>) -> String {
@@ -82,8 +83,9 @@ fn json_value(x: Option<f64>) -> serde_json::Value {
 }
 
 /// The check as JSON: `{design, pass, phases_deg, limits: [{name, description, value, limit,
-/// bound, margin, unit, where, pass}]}`.
-pub fn json_report(design_id: &str, ev: &Evaluation) -> String {
+/// bound, margin, unit, where, pass}], events: [{phase_deg, events: [...]}]}` (the events of
+/// every run, docs/events.md).
+pub fn json_report(design_id: &str, ev: &Evaluation, timing: Option<&EngineTiming>) -> String {
     let limits: Vec<_> = ev
         .rows
         .iter()
@@ -107,13 +109,18 @@ pub fn json_report(design_id: &str, ev: &Evaluation) -> String {
         "phases_deg": ev.phases_deg,
         "cam_angle_step_deg": ev.options.step.to_degrees(),
         "limits": limits,
+        "events": ev.runs.iter().map(|r| json!({
+            "phase_deg": r.summary.phase_deg,
+            "events": events_json(r, timing),
+        })).collect::<Vec<_>>(),
     });
     to_json(&v).unwrap_or_default()
 }
 
-/// The check as `hvvt check` prints it: a header naming the range and step, the table, and a
-/// closing line saying whether every limit holds.
-pub fn check_text(design_id: &str, ev: &Evaluation) -> String {
+/// The check as `hvvt check` prints it: a header naming the range and step, the table, a
+/// closing line saying whether every limit holds, then the events of every run
+/// ([`events_table`]).
+pub fn check_text(design_id: &str, ev: &Evaluation, timing: Option<&EngineTiming>) -> String {
     let phases = &ev.phases_deg;
     let (over, unit) = match ev.swept() {
         Swept::Control => ("control angle", "control angles"),
@@ -139,5 +146,7 @@ pub fn check_text(design_id: &str, ev: &Evaluation) -> String {
             failed.join(", ")
         );
     }
+    out += "\n";
+    out += &events_table(&ev.runs, ev.options.threshold, ev.swept(), timing);
     out
 }

@@ -86,11 +86,15 @@ pub fn json_value(c: &Comparison) -> serde_json::Value {
                 "id": f.id,
                 "sweep": f.swept.name(),
                 "threshold_mm": f.threshold,
-                "points": f.points.iter().map(|p| json!({
+                "points": f.points.iter().enumerate().map(|(k, p)| json!({
                     "angle_deg": p.angle_deg,
                     "max_lift_mm": p.max_lift,
                     "duration_degca": p.duration_degca,
                     "closing_acc_mm_per_rad2": p.closing_acc,
+                    "events": crate::summary::ordered_events_json(
+                        f.events.get(k).map_or(&[][..], |v| v.as_slice()),
+                        None,
+                    ),
                 })).collect::<Vec<_>>(),
             })
         })

@@ -6,11 +6,11 @@
 use crate::checks;
 use crate::plot::{label_number, render_svg, Chart, LimitLine, Series};
 use crate::report::{Block, Report, Section};
-use crate::summary::summary_table;
+use crate::summary::{events_table, summary_table};
 use crate::ExportError;
 use hvvt_geometry::{Point, Rot, Vec2};
 use hvvt_kinematics::analysis::{self, ContourCurvature};
-use hvvt_kinematics::{Evaluation, LimitRow, Limits, Run, Swept};
+use hvvt_kinematics::{EngineTiming, Evaluation, LimitRow, Limits, Run, Swept};
 use hvvt_synthesis::DiskProfile;
 use std::fmt::Write as _;
 
@@ -42,6 +42,9 @@ pub struct ReportMeta {
     pub source: String,
     /// The limits the evaluation checked (drawn as limit lines).
     pub limits: Limits,
+    /// The engine timing (`[engine]`): with it the lift families are drawn against the crank
+    /// angle from gas-exchange TDC and the events table says which stroke holds each event.
+    pub engine: Option<EngineTiming>,
 }
 
 /// The report: the HTML page and its figures.
@@ -229,15 +232,28 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
 
     // 4. Lift families.
     let mut blocks = Vec::new();
+    let timing = meta.engine.as_ref();
+    let x_axis = if timing.is_some() {
+        "crank angle from gas-exchange TDC [degCA]"
+    } else {
+        "cam angle [deg]"
+    };
     let fam = |title: &str, y: &str, f: &dyn Fn(&Run, usize) -> f64| {
-        let mut ch = Chart::new(title, "cam angle [deg]", y);
+        let mut ch = Chart::new(title, x_axis, y);
         for r in &ev.runs {
-            ch.series.push(Series::line(
-                phase_name(r.summary.phase_deg),
-                (0..r.lift.len())
-                    .map(|i| (r.cam_angle[i].to_degrees(), f(r, i)))
-                    .collect(),
-            ));
+            let mut pts: Vec<(f64, f64)> = (0..r.lift.len())
+                .map(|i| {
+                    let cam = r.cam_angle[i].to_degrees();
+                    (timing.map_or(cam, |t| t.crank_deg(cam)), f(r, i))
+                })
+                .collect();
+            // Crank angles wrap at firing TDC: sorted, the revolution reads as one curve.
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            ch.series.push(Series::line(phase_name(r.summary.phase_deg), pts));
+        }
+        if timing.is_some() {
+            ch.limits
+                .push(LimitLine::vertical("gas-exchange TDC (0 degCA)", 0.0));
         }
         ch
     };
@@ -278,6 +294,17 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         &ev.runs.iter().map(|r| r.summary).collect::<Vec<_>>(),
         ev.options.threshold,
         Swept::Phase,
+    )));
+    blocks.push(Block::Paragraph(
+        "Each event of each run (lift above the threshold, separated by closed intervals): \
+         event 1 is the main event; durations never span a closed interval."
+            .into(),
+    ));
+    blocks.push(Block::Pre(events_table(
+        &ev.runs,
+        ev.options.threshold,
+        ev.swept(),
+        timing,
     )));
     report.sections.push(Section {
         heading: "Lift, velocity and acceleration families".into(),

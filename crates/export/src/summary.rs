@@ -2,7 +2,7 @@
 //! its JSON.
 
 use crate::table::{to_json, Table};
-use hvvt_kinematics::{Run, Summary, Swept};
+use hvvt_kinematics::{from_main, EngineTiming, Event, Run, Stroke, Summary, Swept};
 use hvvt_synthesis::Design;
 use serde_json::json;
 
@@ -16,27 +16,198 @@ pub fn run_file_name(swept: Swept, deg: f64) -> String {
 }
 
 /// A run as a table: cam angle and crank angle (degrees), lift (mm), velocity, acceleration and
-/// jerk (per cam radian).
-pub fn run_table(r: &Run) -> Table {
-    let mut t = Table::new(&[
+/// jerk (per cam radian); with engine timing a last column `crank_atdc_deg`, the crank angle
+/// from gas-exchange TDC ([`EngineTiming::crank_deg`]).
+pub fn run_table(r: &Run, timing: Option<&EngineTiming>) -> Table {
+    let mut head = vec![
         "cam_angle_deg",
         "crank_angle_deg",
         "lift_mm",
         "velocity_mm_per_rad",
         "acceleration_mm_per_rad2",
         "jerk_mm_per_rad3",
-    ]);
+    ];
+    if timing.is_some() {
+        head.push("crank_atdc_deg");
+    }
+    let mut t = Table::new(&head);
     for i in 0..r.lift.len() {
-        t.push(vec![
-            r.cam_angle[i].to_degrees(),
+        let cam = r.cam_angle[i].to_degrees();
+        let mut row = vec![
+            cam,
             r.crank_angle_deg(i),
             r.lift[i],
             r.velocity[i],
             r.acceleration[i],
             r.jerk[i],
-        ]);
+        ];
+        if let Some(t) = timing {
+            row.push(t.crank_deg(cam));
+        }
+        t.push(row);
     }
     t
+}
+
+/// The name of a stroke in tables and JSON.
+pub fn stroke_name(s: Stroke) -> &'static str {
+    match s {
+        Stroke::Power => "power",
+        Stroke::Exhaust => "exhaust",
+        Stroke::Intake => "intake",
+        Stroke::Compression => "compression",
+    }
+}
+
+/// Where an event sits in the cycle: the stroke that holds it whole, else `opening→closing`
+/// strokes.
+pub fn event_strokes(t: &EngineTiming, e: &Event) -> String {
+    if !e.closes {
+        return "all".into();
+    }
+    for s in [
+        Stroke::Power,
+        Stroke::Exhaust,
+        Stroke::Intake,
+        Stroke::Compression,
+    ] {
+        if t.event_within(e, s) {
+            return stroke_name(s).into();
+        }
+    }
+    format!(
+        "{}→{}",
+        stroke_name(t.stroke(e.opening_deg)),
+        stroke_name(t.stroke(e.closing_deg))
+    )
+}
+
+/// One event as JSON (schema: docs/events.md). `number` counts from 1, the main event.
+pub fn event_json(number: usize, e: &Event, timing: Option<&EngineTiming>) -> serde_json::Value {
+    let mut v = json!({
+        "event": number,
+        "main": number == 1,
+        "closes": e.closes,
+        "max_lift_mm": e.max_lift,
+        "max_lift_at_cam_deg": e.max_lift_at_deg,
+        "opening_cam_deg": e.opening_deg,
+        "closing_cam_deg": e.closing_deg,
+        "duration_degca": e.duration_degca,
+        "acc_max_mm_per_rad2": e.acc_max,
+        "acc_min_mm_per_rad2": e.acc_min,
+        "jerk_max_mm_per_rad3": e.jerk_max,
+        "lifted_cam_deg": [e.lifted_deg.0, e.lifted_deg.1],
+    });
+    if let Some(t) = timing {
+        let (open, close) = t.event_crank_deg(e);
+        v["opening_crank_atdc_deg"] = json!(open);
+        v["closing_crank_atdc_deg"] = json!(close);
+        v["max_lift_crank_atdc_deg"] = json!(t.crank_deg(e.max_lift_at_deg));
+        v["strokes"] = json!(event_strokes(t, e));
+        v["in_intake_stroke"] = json!(t.in_intake_stroke(e));
+    }
+    v
+}
+
+/// A run's events as a JSON array, the main event first ([`from_main`]).
+pub fn events_json(r: &Run, timing: Option<&EngineTiming>) -> serde_json::Value {
+    ordered_events_json(&from_main(&r.events), timing)
+}
+
+/// Events already in [`from_main`] order as a JSON array, numbered from 1.
+pub fn ordered_events_json(events: &[Event], timing: Option<&EngineTiming>) -> serde_json::Value {
+    json!(events
+        .iter()
+        .enumerate()
+        .map(|(k, e)| event_json(k + 1, e, timing))
+        .collect::<Vec<_>>())
+}
+
+/// The events of every run as a text table: one row per event, the main event (1) first, then
+/// the others in cam-angle order; angles in cam degrees, durations in degCA, never across a
+/// closed interval. With engine timing, opening and closing in degCA from gas-exchange TDC and
+/// the strokes the event lies in.
+pub fn events_table(
+    runs: &[Run],
+    threshold: f64,
+    swept: Swept,
+    timing: Option<&EngineTiming>,
+) -> String {
+    let mut out = format!(
+        "events above {threshold} mm (1 = main event; cam angles in degrees; a closing below the opening wraps through 0°)\n"
+    );
+    out += &format!(
+        "{:>9} {:>5} {:>12} {:>8} {:>10} {:>11} {:>10} {:>14} {:>14} {:>14}",
+        match swept {
+            Swept::Phase => "phase°",
+            Swept::Control => "control°",
+        },
+        "event",
+        "max lift mm",
+        "at cam°",
+        "opens cam°",
+        "closes cam°",
+        "dur degCA",
+        "a_max mm/rad²",
+        "a_min mm/rad²",
+        "|j| mm/rad³"
+    );
+    if timing.is_some() {
+        out += &format!(" {:>11} {:>12}  {}", "opens ATDC", "closes ATDC", "stroke");
+    }
+    out += "\n";
+    for r in runs {
+        let events = from_main(&r.events);
+        if events.is_empty() {
+            out += &format!("{:>9.2} {:>5}\n", r.summary.phase_deg, "none");
+        }
+        for (k, e) in events.iter().enumerate() {
+            out += &format!(
+                "{:>9.2} {:>5} {:>12.6} {:>8.2} {:>10.3} {:>11.3} {:>10.3} {:>14.3} {:>14.3} {:>14.4e}",
+                r.summary.phase_deg,
+                k + 1,
+                e.max_lift,
+                e.max_lift_at_deg,
+                e.opening_deg,
+                e.closing_deg,
+                e.duration_degca,
+                e.acc_max,
+                e.acc_min,
+                e.jerk_max
+            );
+            if let Some(t) = timing {
+                let (open, close) = t.event_crank_deg(e);
+                out += &format!(" {open:>11.2} {close:>12.2}  {}", event_strokes(t, e));
+            }
+            out += "\n";
+        }
+    }
+    out
+}
+
+/// The runs as JSON: the summary of each (as [`summary_json`]) with its `events`
+/// ([`events_json`]).
+pub fn runs_json(runs: &[Run], swept: Swept, timing: Option<&EngineTiming>) -> String {
+    let (key, angle) = match swept {
+        Swept::Phase => ("phases", "phase_deg"),
+        Swept::Control => ("control_angles", "control_deg"),
+    };
+    let phases: Vec<_> = runs
+        .iter()
+        .map(|r| {
+            let x = &r.summary;
+            json!({
+                angle: x.phase_deg,
+                "max_lift_mm": x.max_lift,
+                "duration_degca": x.duration_degca,
+                "acc_max_mm_per_rad2": x.acc_max,
+                "acc_min_mm_per_rad2": x.acc_min,
+                "unwanted_lift_mm": x.unwanted_lift,
+                "events": events_json(r, timing),
+            })
+        })
+        .collect();
+    to_json(&json!({ key: phases })).unwrap_or_default()
 }
 
 /// The summary as JSON: `{"phases": [{"phase_deg": …, …}]}`, for a static eccentric

@@ -160,6 +160,35 @@ pub fn find_events(lift: &[f64], acc: &[f64], jerk: &[f64], threshold: f64) -> V
     events
 }
 
+/// The events in the order every table and JSON lists them: the main event (the largest
+/// maximum lift; the first of equal ones) first, then the others in cam-angle order from the
+/// main event's opening. Numbered from 1 by their position here: event 1 is the main event.
+pub fn from_main(events: &[Event]) -> Vec<Event> {
+    let Some(main) = events
+        .iter()
+        .enumerate()
+        .max_by(|(i, a), (j, b)| a.max_lift.total_cmp(&b.max_lift).then(j.cmp(i)))
+        .map(|(i, _)| i)
+    else {
+        return Vec::new();
+    };
+    let origin = events[main].opening_deg;
+    let mut rest: Vec<Event> = events
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != main)
+        .map(|(_, e)| *e)
+        .collect();
+    rest.sort_by(|a, b| {
+        (a.opening_deg - origin)
+            .rem_euclid(360.0)
+            .total_cmp(&(b.opening_deg - origin).rem_euclid(360.0))
+    });
+    let mut out = vec![events[main]];
+    out.extend(rest);
+    out
+}
+
 /// Index and value of the largest element.
 fn argmax(values: impl Iterator<Item = f64>) -> (usize, f64) {
     values
@@ -271,6 +300,21 @@ mod tests {
         assert_eq!(ev.len(), 2);
         assert_eq!((ev[0].acc_max, ev[0].acc_min), (-7.0, -7.0));
         assert_eq!((ev[1].acc_max, ev[1].acc_min), (5.0, 5.0));
+    }
+
+    #[test]
+    fn the_main_event_comes_first_then_cam_angle_order_from_its_opening() {
+        let n = 3600;
+        // Main 8 mm at 300°..100° (wraps), small events at 120°..150° and 180°..240°.
+        let lift = sampled(
+            |d| bump(d, 300.0, 100.0, 8.0) + bump(d, 180.0, 240.0, 2.0) + bump(d, 120.0, 150.0, 1.0),
+            n,
+        );
+        let zeros = vec![0.0; n];
+        let ev = from_main(&find_events(&lift, &zeros, &zeros, 0.3));
+        let maxima: Vec<f64> = ev.iter().map(|e| (e.max_lift * 1e6).round() / 1e6).collect();
+        assert_eq!(maxima, vec![8.0, 1.0, 2.0], "{ev:?}");
+        assert!(from_main(&[]).is_empty());
     }
 
     #[test]

@@ -97,6 +97,9 @@ pub struct Family {
     pub threshold: f64,
     /// The members in sweep order.
     pub points: Vec<FamilyPoint>,
+    /// Each member's events ([`crate::events::from_main`] order: the main event first), one
+    /// list per point.
+    pub events: Vec<Vec<crate::Event>>,
 }
 
 impl Family {
@@ -123,6 +126,7 @@ impl Family {
             swept,
             threshold,
             points,
+            events: runs.iter().map(|r| crate::from_main(&r.events)).collect(),
         }
     }
 
@@ -232,6 +236,7 @@ mod tests {
             swept: Swept::Phase,
             threshold: 0.3,
             points: vec![p(0.0, 0.0, 0.0), p(1.0, 4.0, d)],
+            events: vec![Vec::new(), Vec::new()],
         };
         let c = Comparison::new(fam(100.0), fam(150.0), 2.0);
         assert_eq!(c.durations, [Some(50.0), Some(75.0)]);

@@ -21,7 +21,7 @@ pub mod timing;
 pub mod windows;
 
 pub use error::KinematicsError;
-pub use events::{find_events, Event};
+pub use events::{find_events, from_main, Event};
 pub use family::{simulate_family, Comparison, Family, FamilyPoint, Swept};
 pub use limits::{Bound, Evaluation, LimitRow, Limits, LoadLimits, Outlines};
 pub use run::{Run, RunOptions, Summary};

@@ -12,6 +12,7 @@
 //! | `<part>.undercut` | smallest convex pitch radius of curvature | value ≥ roller radius + margin |
 //! | `<part>.concave` | smallest concave contour radius of curvature | value ≥ wire radius + spark gap |
 //! | `pressure_angle.<contact>` | largest pressure angle at the cam, eccentric, rocker roller | value ≤ limit |
+//! | `main_event.unchanged` | largest \|lift − lift at the first phase\| over the main event's lifted interval (only when set) | value ≤ limit |
 //! | `clearance.<disk>_<body>` | smallest gap between a disk contour and a body outline | value ≥ limit |
 //! | `stress.<contact>` | largest Hertz p_max at the cam, eccentric, rocker roller and pad over phases and speeds | value ≤ limit |
 //! | `min_force.<contact>` | smallest contact force over phases and speeds (separation) | value ≥ margin |
@@ -68,6 +69,10 @@ pub struct Limits {
     /// Smallest gap between a disk contour and the lever or rocker body, mm, checked where
     /// the spec gives `lever.outline` / `rocker.outline`. Default 0.5.
     pub clearance: f64,
+    /// The main event must stay unchanged over the phase range: the largest |lift − lift at the
+    /// first phase| over the main event's lifted interval at the first phase
+    /// ([`crate::windows::main_event_deviation`]) at most this, mm. Default `None`: not checked.
+    pub main_event_unchanged: Option<f64>,
 }
 
 impl Default for Limits {
@@ -84,6 +89,7 @@ impl Default for Limits {
             pressure_angle_eccentric: 30.0,
             pressure_angle_rocker: 35.0,
             clearance: 0.5,
+            main_event_unchanged: None,
         }
     }
 }
@@ -210,6 +216,9 @@ impl Evaluation {
         ];
         let swept = Swept::of(&mech).noun();
         let mut rows = limit_rows(limits, &runs, &sweeps, &curvature, swept);
+        if let Some(tol) = limits.main_event_unchanged {
+            rows.push(main_event_row(&runs, tol, swept));
+        }
         rows.extend(clearance_rows(
             &design,
             &mech,
@@ -274,6 +283,34 @@ impl Evaluation {
         self.rows.iter().filter(|r| !r.pass()).collect()
     }
 }
+/// The `main_event.unchanged` row: the largest deviation of the main event from its lift at
+/// the first phase, over every phase.
+fn main_event_row(runs: &[Run], tol: f64, swept: &str) -> LimitRow {
+    let worst = runs.first().and_then(|r0| {
+        runs.iter()
+            .filter_map(|r| {
+                crate::windows::main_event_deviation(r0, r).map(|(d, at)| (d, at, r.summary.phase_deg))
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    });
+    LimitRow {
+        name: "main_event.unchanged".into(),
+        description: format!(
+            "largest |lift change| of the main event (event 1) from its lift at the first {swept}, over its lifted interval"
+        ),
+        // No event at the first phase: nothing to stay unchanged, which fails the limit.
+        value: Some(worst.map_or(f64::INFINITY, |w| w.0)),
+        limit: tol,
+        bound: Bound::Max,
+        unit: "mm",
+        at: match (worst, runs.first()) {
+            (Some((_, at, p)), _) => position(at, swept, p),
+            (None, Some(_)) => format!("no event at the first {swept}"),
+            (None, None) => "-".into(),
+        },
+    }
+}
+
 fn deg(x: f64) -> String {
     format!("{:.1}°", x)
 }

@@ -83,6 +83,29 @@ fn in_interval(deg: f64, (a, b): (f64, f64)) -> bool {
     (deg - a).rem_euclid(360.0) <= (b - a).rem_euclid(360.0)
 }
 
+/// How far `run`'s lift departs from `reference`'s over the main event of `reference` (its
+/// largest event, over its whole lifted cam-angle interval, flanks down to zero lift
+/// included): the largest |Δlift| there, mm, and the cam angle of it, degrees. `None` when the
+/// reference has no event or the runs' grids differ.
+///
+/// This is the measure of "the main event stays unchanged" both [`phase_windows`] and the
+/// `main_event.unchanged` limit ([`crate::Limits::main_event_unchanged`]) use.
+pub fn main_event_deviation(reference: &Run, run: &Run) -> Option<(f64, f64)> {
+    let main = crate::from_main(&reference.events).into_iter().next()?;
+    let n = reference.lift.len();
+    if run.lift.len() != n {
+        return None;
+    }
+    let h = 360.0 / n as f64;
+    (0..n)
+        .filter(|&i| in_interval(i as f64 * h, main.lifted_deg))
+        .map(|i| ((run.lift[i] - reference.lift[i]).abs(), i as f64 * h))
+        .fold(None, |best: Option<(f64, f64)>, x| match best {
+            Some(b) if b.0 >= x.0 => Some(b),
+            _ => Some(x),
+        })
+}
+
 /// Finds the phase windows of a mechanism.
 ///
 /// # Tolerance
