@@ -1,7 +1,7 @@
 //! The dispatcher: parses the arguments and hands each command its inputs.
 
 use crate::args::{Args, Command};
-use crate::commands::{check, compare, demo, export, loads, optimise, report, simulate, synth};
+use crate::commands::{check, compare, demo, export, loads, optimise, report, simulate, synth, windows};
 use crate::error::AppError;
 use clap::Parser;
 use std::process::ExitCode;
@@ -92,6 +92,19 @@ pub fn run() -> Result<ExitCode, AppError> {
                 curve,
                 event,
                 law,
+                json,
+            },
+        ),
+        Command::Windows {
+            spec,
+            phase,
+            tolerance,
+            json,
+        } => windows::run(
+            &spec,
+            &windows::Flags {
+                phase: phase.as_deref(),
+                tolerance,
                 json,
             },
         ),

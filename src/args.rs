@@ -157,6 +157,24 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Find the phase windows of the design: where the main event stays unchanged, where
+    /// each other event runs from full lift to zero, where unwanted lift appears; prints the
+    /// `simulation.phase` ranges to take from them.
+    Windows {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// The phase range searched and its coarse step, `FROM:TO[:STEP]` degrees (default:
+        /// `simulation.phase` at `simulation.phase_step`). The first phase is the reference.
+        #[arg(long, allow_hyphen_values = true)]
+        phase: Option<String>,
+        /// Lift tolerance in mm: the main event unchanged, another event full or zero within
+        /// it (default 0.001).
+        #[arg(long, allow_hyphen_values = true)]
+        tolerance: Option<f64>,
+        /// Print the windows as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run the whole pipeline on the embedded reference design and write every output.
     Demo {
         /// Output directory.

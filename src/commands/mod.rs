@@ -12,6 +12,7 @@ pub mod optimise;
 pub mod report;
 pub mod simulate;
 pub mod synth;
+pub mod windows;
 
 use crate::error::AppError;
 use crate::settings::{drawing_settings, SimSettings};

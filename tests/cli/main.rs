@@ -6,6 +6,7 @@
 mod check;
 mod compare;
 mod errors;
+mod events;
 mod fuzz;
 mod loads;
 mod optimise;

@@ -17,3 +17,4 @@ pub mod report;
 pub mod summary;
 pub mod svg;
 pub mod table;
+pub mod windows;
