@@ -330,6 +330,10 @@ fn command_lines(rng: &mut Rng) -> Vec<Vec<String>> {
         4 => v(&["export", "m.toml", "--dxf", "out", "--point-spacing", f]),
         _ => v(&["optimise", "m.toml", "--law", "4-5-6-7", "--event", f]),
     });
+    // `windows` reads the spec too; the same hostile value as its tolerance (no new draw, so
+    // the seeded mutants stay what they were).
+    cmds.push(v(&["windows", "m.toml"]));
+    cmds.push(v(&["windows", "m.toml", "--tolerance", f]));
     cmds
 }
 
