@@ -171,3 +171,54 @@ fn export_writes_contour_points_at_the_chord_spacing_asked_for() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--point-spacing"));
     assert!(!bad.exists());
 }
+
+/// `profiles/exhaust-second-event.toml`: what its top says `hvvt check` finds — the six
+/// limits it trades with their values, the main event unchanged within 1 µm, the second event
+/// in the intake stroke once cut — pinned so that the statement stays true.
+#[test]
+fn exhaust_second_event_check_is_what_its_top_says() {
+    let o = hvvt(&[
+        "check",
+        profile("exhaust-second-event.toml").to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v["limits"].as_array().unwrap();
+    assert_eq!(rows.len(), 14);
+    let value = |name: &str| {
+        let r = rows.iter().find(|r| r["name"] == name).unwrap();
+        (r["value"].as_f64().unwrap(), r["pass"].as_bool().unwrap())
+    };
+    for (name, want) in [
+        ("acc_max", 669.577),
+        ("acc_min", -389.951),
+        ("jerk_max", 5.612e4),
+        ("cam.undercut", 1.1764),
+        ("eccentric.undercut", 0.7748),
+        ("pressure_angle.eccentric", 44.263),
+    ] {
+        let (got, pass) = value(name);
+        assert!(!pass, "{name} is traded");
+        assert!((got - want).abs() <= 1e-3 * want.abs(), "{name}: {got} vs {want}");
+    }
+    let failed: Vec<&str> = rows
+        .iter()
+        .filter(|r| !r["pass"].as_bool().unwrap())
+        .map(|r| r["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(failed.len(), 6, "{failed:?}");
+    let (unchanged, pass) = value("main_event.unchanged");
+    assert!(pass && unchanged < 1e-6, "{unchanged}");
+    // Engine timing: the main event from 54.6 degCA before BDC to 6.6 after TDC at every
+    // phase; the second event at phase 60° (cut) entirely in the intake stroke.
+    for run in v["events"].as_array().unwrap() {
+        let main = &run["events"][0];
+        assert!((main["opening_crank_atdc_deg"].as_f64().unwrap() + 234.56).abs() < 0.01);
+        assert!((main["closing_crank_atdc_deg"].as_f64().unwrap() - 6.56).abs() < 0.01);
+        if run["phase_deg"] == 60.0 {
+            assert_eq!(run["events"][1]["strokes"], "intake");
+            assert!((run["events"][1]["max_lift_mm"].as_f64().unwrap() - 1.999885).abs() < 1e-5);
+        }
+    }
+}
