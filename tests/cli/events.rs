@@ -354,3 +354,31 @@ fn windows_command_prints_the_ranges_and_refuses_bad_flags() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("eccentric.control"));
 }
+
+#[test]
+fn report_draws_crank_angles_from_tdc_only_with_an_engine() {
+    let d = tempfile::tempdir().unwrap();
+    let with = second_event_with(d.path(), "[engine]\ntdc_cam_angle = 120.0\nside = \"exhaust\"");
+    let html_with = d.path().join("with.html");
+    let html_without = d.path().join("without.html");
+    for (spec, html) in [
+        (with, &html_with),
+        (profile("second-event.toml"), &html_without),
+    ] {
+        let o = hvvt(&[
+            "report",
+            spec.to_str().unwrap(),
+            "--phase",
+            "80",
+            "-o",
+            html.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let a = std::fs::read_to_string(&html_with).unwrap();
+    let b = std::fs::read_to_string(&html_without).unwrap();
+    assert!(a.contains("crank angle from gas-exchange TDC [degCA]") && a.contains("opens ATDC"));
+    assert!(!b.contains("gas-exchange TDC") && !b.contains("opens ATDC"));
+    // Both list the events: the second event's row at phase 80.
+    assert!(a.contains("events above 0.3 mm") && b.contains("events above 0.3 mm"));
+}

@@ -119,6 +119,27 @@ mod tests {
     }
 
     #[test]
+    fn crank_and_cam_angles_round_trip() {
+        for tdc in [-725.0, -90.0, 0.0, 37.3, 130.0, 359.9, 3600.0] {
+            let t = EngineTiming {
+                tdc_cam_deg: tdc,
+                side: Side::Intake,
+            };
+            for k in 0..3600 {
+                let cam = k as f64 * 0.1;
+                let c = t.crank_deg(cam);
+                assert!((-360.0..360.0).contains(&c), "{tdc} {cam} {c}");
+                let back = t.cam_deg(c);
+                let d = (back - cam).rem_euclid(360.0);
+                assert!(d.min(360.0 - d) < 1e-9, "{tdc}: {cam} → {c} → {back}");
+                // And the other way: every crank angle of the cycle maps back to itself.
+                let crank = -360.0 + k as f64 * 0.2;
+                assert!((t.crank_deg(t.cam_deg(crank)) - crank).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
     fn crank_angles_and_strokes() {
         let t = EngineTiming {
             tdc_cam_deg: 120.0,
