@@ -1,7 +1,9 @@
 //! The dispatcher: parses the arguments and hands each command its inputs.
 
 use crate::args::{Args, Command};
-use crate::commands::{check, compare, demo, export, loads, optimise, report, simulate, synth, windows};
+use crate::commands::{
+    check, compare, demo, export, loads, optimise, report, simulate, synth, windows,
+};
 use crate::error::AppError;
 use clap::Parser;
 use std::process::ExitCode;

@@ -534,7 +534,10 @@ impl Loaded {
         if !(e.side.eq_ignore_ascii_case("intake") || e.side.eq_ignore_ascii_case("exhaust")) {
             return Err(self.error(
                 "engine.side",
-                format!("unknown side \"{}\" (use \"intake\" or \"exhaust\")", e.side),
+                format!(
+                    "unknown side \"{}\" (use \"intake\" or \"exhaust\")",
+                    e.side
+                ),
             ));
         }
         Ok(())

@@ -49,10 +49,7 @@ pub fn run(spec: &Path, output: &Path, flags: &Flags) -> Result<ExitCode, AppErr
     } else {
         print!("{}", summary_table(&summaries, threshold, swept));
         println!();
-        print!(
-            "{}",
-            events_table(&runs, threshold, swept, timing.as_ref())
-        );
+        print!("{}", events_table(&runs, threshold, swept, timing.as_ref()));
     }
     Ok(ExitCode::SUCCESS)
 }

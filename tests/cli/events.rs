@@ -19,12 +19,7 @@ fn second_event_with(dir: &Path, extra: &str) -> PathBuf {
 fn read_csv(p: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(p).unwrap();
     let mut lines = text.lines();
-    let head: Vec<String> = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(String::from)
-        .collect();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
     let mut cols = vec![Vec::new(); head.len()];
     for l in lines {
         for (c, v) in cols.iter_mut().zip(l.split(',')) {
@@ -54,7 +49,10 @@ fn walk(cam: &[f64], lift: &[f64], acc: &[f64], t: f64) -> Vec<Found> {
     let n = lift.len();
     let mut out = Vec::new();
     let mut i = 0;
-    assert!(lift[0] <= t && lift[n - 1] <= t, "an event wraps through 0°");
+    assert!(
+        lift[0] <= t && lift[n - 1] <= t,
+        "an event wraps through 0°"
+    );
     while i < n {
         if lift[i] > t {
             let first = i;
@@ -62,7 +60,8 @@ fn walk(cam: &[f64], lift: &[f64], acc: &[f64], t: f64) -> Vec<Found> {
                 i += 1;
             }
             let last = i;
-            let x = |a: usize| cam[a] + (t - lift[a]) / (lift[a + 1] - lift[a]) * (cam[a + 1] - cam[a]);
+            let x =
+                |a: usize| cam[a] + (t - lift[a]) / (lift[a + 1] - lift[a]) * (cam[a + 1] - cam[a]);
             let (mut lo, mut hi) = (first, last);
             while lo > 0 && lift[lo - 1] > 1e-9 {
                 lo -= 1;
@@ -118,13 +117,20 @@ fn simulate_events_match_the_run_csv_and_never_span_a_closed_gap() {
             assert!((f(e, "duration_degca") - 2.0 * (w.close - w.open)).abs() < 1e-9);
             assert!((f(e, "max_lift_mm") - w.max).abs() < 1e-9);
             // The CSV holds the accelerations to the digits it prints.
-            assert!((f(e, "acc_max_mm_per_rad2") - w.acc_max).abs() < 1e-6 * w.acc_max.abs().max(1.0));
-            assert!((f(e, "acc_min_mm_per_rad2") - w.acc_min).abs() < 1e-6 * w.acc_min.abs().max(1.0));
+            assert!(
+                (f(e, "acc_max_mm_per_rad2") - w.acc_max).abs() < 1e-6 * w.acc_max.abs().max(1.0)
+            );
+            assert!(
+                (f(e, "acc_min_mm_per_rad2") - w.acc_min).abs() < 1e-6 * w.acc_min.abs().max(1.0)
+            );
             // No duration spans a closed interval: every sample between opening and closing is
             // above the threshold.
             for (c, l) in cam.iter().zip(lift) {
                 if *c > w.open && *c < w.close {
-                    assert!(*l > 0.3, "phase {phase}: lift {l} at cam {c} inside event {e}");
+                    assert!(
+                        *l > 0.3,
+                        "phase {phase}: lift {l} at cam {c} inside event {e}"
+                    );
                 }
             }
             total += f(e, "duration_degca");
@@ -187,9 +193,18 @@ fn main_event_limit_is_checked_and_located() {
     }
     // Bad bounds and sides are located.
     for (extra, field) in [
-        ("[limits.main_event]\nunchanged = -1.0", "limits.main_event.unchanged"),
-        ("[engine]\ntdc_cam_angle = 120.0\nside = \"sideways\"", "engine.side"),
-        ("[engine]\ntdc_cam_angle = nan\nside = \"exhaust\"", "engine.tdc_cam_angle"),
+        (
+            "[limits.main_event]\nunchanged = -1.0",
+            "limits.main_event.unchanged",
+        ),
+        (
+            "[engine]\ntdc_cam_angle = 120.0\nside = \"sideways\"",
+            "engine.side",
+        ),
+        (
+            "[engine]\ntdc_cam_angle = nan\nside = \"exhaust\"",
+            "engine.tdc_cam_angle",
+        ),
     ] {
         let spec = second_event_with(d.path(), extra);
         let o = hvvt(&["check", spec.to_str().unwrap()]);
@@ -205,7 +220,10 @@ fn engine_crank_angles_round_trip_and_place_the_second_event_in_the_intake_strok
     let d = tempfile::tempdir().unwrap();
     // Gas-exchange TDC at cam 120°: the main exhaust event (cam 13°..117°) ends just before
     // it, the second event (cam ≈ 179°..192°) lies in the intake stroke.
-    let spec = second_event_with(d.path(), "[engine]\ntdc_cam_angle = 120.0\nside = \"exhaust\"");
+    let spec = second_event_with(
+        d.path(),
+        "[engine]\ntdc_cam_angle = 120.0\nside = \"exhaust\"",
+    );
     let out = d.path().join("runs");
     let o = hvvt(&[
         "simulate",
@@ -307,13 +325,21 @@ fn windows_agree_with_a_brute_force_sweep() {
     };
     assert!(full(e.full_deg) && !full(e.full_deg + 0.011));
     let brute_full = flip(e.full_deg - 0.5, &full);
-    assert!((brute_full - e.full_deg).abs() <= 0.01 + 0.005, "{brute_full} vs {}", e.full_deg);
+    assert!(
+        (brute_full - e.full_deg).abs() <= 0.01 + 0.005,
+        "{brute_full} vs {}",
+        e.full_deg
+    );
     assert!(zero(e.zero_deg) && !zero(e.zero_deg - 0.011));
     let mut p = e.zero_deg + 0.5;
     while zero(p - 0.005) {
         p -= 0.005;
     }
-    assert!((p - e.zero_deg).abs() <= 0.01 + 0.005, "{p} vs {}", e.zero_deg);
+    assert!(
+        (p - e.zero_deg).abs() <= 0.01 + 0.005,
+        "{p} vs {}",
+        e.zero_deg
+    );
     // And the coarse sweep agrees: full below, zero above.
     for (phase, _, lifts, _) in &w.sweep {
         if *phase <= e.full_deg {
@@ -338,7 +364,10 @@ fn windows_command_prints_the_ranges_and_refuses_bad_flags() {
         other["full_deg"].as_f64().unwrap(),
         other["zero_deg"].as_f64().unwrap(),
     );
-    assert!(full > 65.0 && full < 70.0 && zero > 90.0 && zero < 95.0, "{other}");
+    assert!(
+        full > 65.0 && full < 70.0 && zero > 90.0 && zero < 95.0,
+        "{other}"
+    );
     for (args, want) in [
         (vec!["--tolerance", "0"], "--tolerance"),
         (vec!["--tolerance", "nan"], "--tolerance"),
@@ -358,7 +387,10 @@ fn windows_command_prints_the_ranges_and_refuses_bad_flags() {
 #[test]
 fn report_draws_crank_angles_from_tdc_only_with_an_engine() {
     let d = tempfile::tempdir().unwrap();
-    let with = second_event_with(d.path(), "[engine]\ntdc_cam_angle = 120.0\nside = \"exhaust\"");
+    let with = second_event_with(
+        d.path(),
+        "[engine]\ntdc_cam_angle = 120.0\nside = \"exhaust\"",
+    );
     let html_with = d.path().join("with.html");
     let html_without = d.path().join("without.html");
     for (spec, html) in [

@@ -182,7 +182,12 @@ fn exhaust_second_event_check_is_what_its_top_says() {
         profile("exhaust-second-event.toml").to_str().unwrap(),
         "--json",
     ]);
-    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let rows = v["limits"].as_array().unwrap();
     assert_eq!(rows.len(), 14);
@@ -200,7 +205,10 @@ fn exhaust_second_event_check_is_what_its_top_says() {
     ] {
         let (got, pass) = value(name);
         assert!(!pass, "{name} is traded");
-        assert!((got - want).abs() <= 1e-3 * want.abs(), "{name}: {got} vs {want}");
+        assert!(
+            (got - want).abs() <= 1e-3 * want.abs(),
+            "{name}: {got} vs {want}"
+        );
     }
     let failed: Vec<&str> = rows
         .iter()

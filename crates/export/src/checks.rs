@@ -1,8 +1,8 @@
 //! The limit check as text and JSON: the aligned table `hvvt check` prints, its cells for the
 //! report, and the JSON document.
 
-use crate::table::to_json;
 use crate::summary::{events_json, events_table};
+use crate::table::to_json;
 use hvvt_kinematics::{Bound, EngineTiming, Evaluation, LimitRow, Swept};
 use serde_json::json;
 

@@ -249,7 +249,8 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
                 .collect();
             // Crank angles wrap at firing TDC: sorted, the revolution reads as one curve.
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            ch.series.push(Series::line(phase_name(r.summary.phase_deg), pts));
+            ch.series
+                .push(Series::line(phase_name(r.summary.phase_deg), pts));
         }
         if timing.is_some() {
             ch.limits

@@ -307,12 +307,17 @@ mod tests {
         let n = 3600;
         // Main 8 mm at 300°..100° (wraps), small events at 120°..150° and 180°..240°.
         let lift = sampled(
-            |d| bump(d, 300.0, 100.0, 8.0) + bump(d, 180.0, 240.0, 2.0) + bump(d, 120.0, 150.0, 1.0),
+            |d| {
+                bump(d, 300.0, 100.0, 8.0) + bump(d, 180.0, 240.0, 2.0) + bump(d, 120.0, 150.0, 1.0)
+            },
             n,
         );
         let zeros = vec![0.0; n];
         let ev = from_main(&find_events(&lift, &zeros, &zeros, 0.3));
-        let maxima: Vec<f64> = ev.iter().map(|e| (e.max_lift * 1e6).round() / 1e6).collect();
+        let maxima: Vec<f64> = ev
+            .iter()
+            .map(|e| (e.max_lift * 1e6).round() / 1e6)
+            .collect();
         assert_eq!(maxima, vec![8.0, 1.0, 2.0], "{ev:?}");
         assert!(from_main(&[]).is_empty());
     }

@@ -289,7 +289,8 @@ fn main_event_row(runs: &[Run], tol: f64, swept: &str) -> LimitRow {
     let worst = runs.first().and_then(|r0| {
         runs.iter()
             .filter_map(|r| {
-                crate::windows::main_event_deviation(r0, r).map(|(d, at)| (d, at, r.summary.phase_deg))
+                crate::windows::main_event_deviation(r0, r)
+                    .map(|(d, at)| (d, at, r.summary.phase_deg))
             })
             .max_by(|a, b| a.0.total_cmp(&b.0))
     });
