@@ -101,12 +101,14 @@ pub fn run() -> Result<ExitCode, AppError> {
             spec,
             phase,
             tolerance,
+            reference,
             json,
         } => windows::run(
             &spec,
             &windows::Flags {
                 phase: phase.as_deref(),
                 tolerance,
+                reference,
                 json,
             },
         ),

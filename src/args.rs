@@ -171,6 +171,10 @@ pub enum Command {
         /// it (default 0.001).
         #[arg(long, allow_hyphen_values = true)]
         tolerance: Option<f64>,
+        /// Reference phase in degrees, within the range: the main event is the largest event
+        /// there and "unchanged" is measured against it (default: the first phase).
+        #[arg(long, allow_hyphen_values = true)]
+        reference: Option<f64>,
         /// Print the windows as JSON.
         #[arg(long)]
         json: bool,

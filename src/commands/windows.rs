@@ -24,6 +24,8 @@ pub struct Flags<'a> {
     pub phase: Option<&'a str>,
     /// `--tolerance`, mm.
     pub tolerance: Option<f64>,
+    /// `--reference`, degrees.
+    pub reference: Option<f64>,
     /// `--json`.
     pub json: bool,
 }
@@ -59,13 +61,19 @@ pub fn run(spec: &Path, flags: &Flags) -> Result<ExitCode, AppError> {
             None => AppError::from(loaded.error("simulation.phase", what)),
         });
     }
+    let reference = flags.reference.unwrap_or(a);
+    if !(reference >= a && reference <= b) {
+        return Err(AppError(format!(
+            "--reference {reference:?}: must be a phase within the range searched, {a}°..{b}°"
+        )));
+    }
     let design = loaded.synthesize()?;
     let mech = Mechanism::from_design(&design);
     let options = WindowOptions {
         range_deg: (a, b),
         coarse_step_deg: phases[1] - phases[0],
         tolerance_deg: EDGE_TOLERANCE_DEG,
-        reference_deg: a,
+        reference_deg: reference,
         main_tolerance_mm: tol,
         lift_tolerance_mm: tol,
         unwanted_limit_mm: loaded.spec.limits.unwanted_lift,

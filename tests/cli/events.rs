@@ -372,6 +372,8 @@ fn windows_command_prints_the_ranges_and_refuses_bad_flags() {
         (vec!["--tolerance", "0"], "--tolerance"),
         (vec!["--tolerance", "nan"], "--tolerance"),
         (vec!["--phase", "60"], "--phase 60"),
+        (vec!["--reference", "140"], "--reference 140"),
+        (vec!["--reference", "nan"], "--reference NaN"),
     ] {
         let mut a = vec!["windows", spec.to_str().unwrap()];
         a.extend(args);
@@ -379,6 +381,21 @@ fn windows_command_prints_the_ranges_and_refuses_bad_flags() {
         assert_eq!(o.status.code(), Some(2));
         assert!(String::from_utf8_lossy(&o.stderr).contains(want));
     }
+    // A reference inside the range: the main window is found around it.
+    let o = hvvt(&[
+        "windows",
+        spec.to_str().unwrap(),
+        "--reference",
+        "90",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["reference_phase_deg"], 90.0);
+    assert_eq!(
+        (v["main"]["from_deg"].as_f64(), v["main"]["to_deg"].as_f64()),
+        (Some(50.0), Some(130.0))
+    );
     let o = hvvt(&["windows", profile("univalve.toml").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("eccentric.control"));
