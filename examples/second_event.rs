@@ -50,6 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // exhaust shaft whose gas-exchange TDC is at cam 120°).
     let timing = EngineTiming {
         tdc_cam_deg: 120.0,
+        timing_lift: None,
         side: Side::Exhaust,
     };
     let mid = w

@@ -531,6 +531,9 @@ impl Loaded {
             false,
             "°",
         )?;
+        if let Some(l) = e.timing_lift {
+            self.length("engine.timing_lift", l)?;
+        }
         if !(e.side.eq_ignore_ascii_case("intake") || e.side.eq_ignore_ascii_case("exhaust")) {
             return Err(self.error(
                 "engine.side",

@@ -131,6 +131,9 @@ pub struct EngineSpec {
     pub tdc_cam_angle: f64,
     /// `"intake"` or `"exhaust"`.
     pub side: String,
+    /// The lift at which the opening and closing crank angles are quoted, mm (default
+    /// `simulation.threshold`).
+    pub timing_lift: Option<f64>,
 }
 
 impl Default for LimitsSpec {
@@ -576,6 +579,7 @@ impl Loaded {
         let e = self.spec.engine.as_ref()?;
         Some(hvvt_kinematics::EngineTiming {
             tdc_cam_deg: e.tdc_cam_angle,
+            timing_lift: e.timing_lift,
             side: if e.side.eq_ignore_ascii_case("intake") {
                 hvvt_kinematics::Side::Intake
             } else {

@@ -241,6 +241,7 @@ fn engine_crank_angles_round_trip_and_place_the_second_event_in_the_intake_strok
     let atdc = col(&head, &cols, "crank_atdc_deg");
     let timing = hvvt_kinematics::EngineTiming {
         tdc_cam_deg: 120.0,
+        timing_lift: None,
         side: hvvt_kinematics::Side::Exhaust,
     };
     for (c, a) in cam.iter().zip(atdc) {
@@ -430,4 +431,59 @@ fn report_draws_crank_angles_from_tdc_only_with_an_engine() {
     assert!(!b.contains("gas-exchange TDC") && !b.contains("opens ATDC"));
     // Both list the events: the second event's row at phase 80.
     assert!(a.contains("events above 0.3 mm") && b.contains("events above 0.3 mm"));
+}
+
+#[test]
+fn engine_timing_lift_quotes_opening_and_closing_at_that_lift() {
+    let d = tempfile::tempdir().unwrap();
+    let spec = second_event_with(
+        d.path(),
+        "[engine]\ntdc_cam_angle = 120.0\nside = \"exhaust\"\ntiming_lift = 1.0",
+    );
+    let out = d.path().join("runs");
+    let o = hvvt(&[
+        "simulate",
+        spec.to_str().unwrap(),
+        "--phase",
+        "80",
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (head, cols) = read_csv(&out.join("lift_phase_80.0.csv"));
+    let cam = col(&head, &cols, "cam_angle_deg");
+    let lift = col(&head, &cols, "lift_mm");
+    let acc = col(&head, &cols, "acceleration_mm_per_rad2");
+    // The independent walk at 1 mm: both events exceed it (9 mm and 1.096 mm).
+    let mut at1 = walk(cam, lift, acc, 1.0);
+    at1.sort_by(|a, b| b.max.total_cmp(&a.max));
+    let events = v["phases"][0]["events"].as_array().unwrap();
+    assert_eq!(events.len(), 2);
+    for (e, w) in events.iter().zip(&at1) {
+        assert_eq!(e["timing_lift_mm"], 1.0);
+        let open = e["opening_crank_atdc_deg"].as_f64().unwrap();
+        let close = e["closing_crank_atdc_deg"].as_f64().unwrap();
+        assert!((open - 2.0 * (w.open - 120.0)).abs() < 1e-9, "{e}");
+        assert!((close - 2.0 * (w.close - 120.0)).abs() < 1e-9, "{e}");
+        // At 1 mm the event is shorter than at the 0.3 mm threshold.
+        assert!(close - open < e["duration_degca"].as_f64().unwrap());
+    }
+    // A timing lift above an event's maximum: no crank angles for it, said as null / "-".
+    let spec = second_event_with(
+        d.path(),
+        "[engine]\ntdc_cam_angle = 120.0\nside = \"exhaust\"\ntiming_lift = 2.0",
+    );
+    let o = hvvt(&["check", spec.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let second = &v["events"][0]["events"][1];
+    assert!(second["opening_crank_atdc_deg"].is_null(), "{second}");
+    let bad = second_event_with(
+        d.path(),
+        "[engine]\ntdc_cam_angle = 120.0\nside = \"exhaust\"\ntiming_lift = -1.0",
+    );
+    let o = hvvt(&["check", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("engine.timing_lift:"));
 }

@@ -93,7 +93,6 @@ pub fn json_value(c: &Comparison) -> serde_json::Value {
                     "closing_acc_mm_per_rad2": p.closing_acc,
                     "events": crate::summary::ordered_events_json(
                         f.events.get(k).map_or(&[][..], |v| v.as_slice()),
-                        None,
                     ),
                 })).collect::<Vec<_>>(),
             })

@@ -82,8 +82,15 @@ pub fn event_strokes(t: &EngineTiming, e: &Event) -> String {
     )
 }
 
-/// One event as JSON (schema: docs/events.md). `number` counts from 1, the main event.
-pub fn event_json(number: usize, e: &Event, timing: Option<&EngineTiming>) -> serde_json::Value {
+/// One event as JSON (schema: docs/events.md). `number` counts from 1, the main event;
+/// `lift` is the run's lift (for the crossings at the engine's timing lift; an empty slice
+/// when the run is not at hand: the crank angles are then at the threshold).
+pub fn event_json(
+    number: usize,
+    e: &Event,
+    timing: Option<&EngineTiming>,
+    lift: &[f64],
+) -> serde_json::Value {
     let mut v = json!({
         "event": number,
         "main": number == 1,
@@ -99,9 +106,14 @@ pub fn event_json(number: usize, e: &Event, timing: Option<&EngineTiming>) -> se
         "lifted_cam_deg": [e.lifted_deg.0, e.lifted_deg.1],
     });
     if let Some(t) = timing {
-        let (open, close) = t.event_crank_deg(e);
-        v["opening_crank_atdc_deg"] = json!(open);
-        v["closing_crank_atdc_deg"] = json!(close);
+        let crank = if lift.is_empty() {
+            Some(t.event_crank_deg(e))
+        } else {
+            t.timing_crank_deg(lift, e)
+        };
+        v["timing_lift_mm"] = json!(t.timing_lift);
+        v["opening_crank_atdc_deg"] = json!(crank.map(|c| c.0));
+        v["closing_crank_atdc_deg"] = json!(crank.map(|c| c.1));
         v["max_lift_crank_atdc_deg"] = json!(t.crank_deg(e.max_lift_at_deg));
         v["strokes"] = json!(event_strokes(t, e));
         v["in_intake_stroke"] = json!(t.in_intake_stroke(e));
@@ -111,15 +123,19 @@ pub fn event_json(number: usize, e: &Event, timing: Option<&EngineTiming>) -> se
 
 /// A run's events as a JSON array, the main event first ([`from_main`]).
 pub fn events_json(r: &Run, timing: Option<&EngineTiming>) -> serde_json::Value {
-    ordered_events_json(&from_main(&r.events), timing)
+    json!(from_main(&r.events)
+        .iter()
+        .enumerate()
+        .map(|(k, e)| event_json(k + 1, e, timing, &r.lift))
+        .collect::<Vec<_>>())
 }
 
-/// Events already in [`from_main`] order as a JSON array, numbered from 1.
-pub fn ordered_events_json(events: &[Event], timing: Option<&EngineTiming>) -> serde_json::Value {
+/// Events already in [`from_main`] order as a JSON array, numbered from 1 (no engine timing).
+pub fn ordered_events_json(events: &[Event]) -> serde_json::Value {
     json!(events
         .iter()
         .enumerate()
-        .map(|(k, e)| event_json(k + 1, e, timing))
+        .map(|(k, e)| event_json(k + 1, e, None, &[]))
         .collect::<Vec<_>>())
 }
 
@@ -152,8 +168,11 @@ pub fn events_table(
         "a_min mm/rad²",
         "|j| mm/rad³"
     );
-    if timing.is_some() {
+    if let Some(t) = timing {
         out += &format!(" {:>11} {:>12}  {}", "opens ATDC", "closes ATDC", "stroke");
+        if let Some(at) = t.timing_lift {
+            out += &format!(" (ATDC columns at {at} mm lift)");
+        }
     }
     out += "\n";
     for r in runs {
@@ -176,8 +195,11 @@ pub fn events_table(
                 e.jerk_max
             );
             if let Some(t) = timing {
-                let (open, close) = t.event_crank_deg(e);
-                out += &format!(" {open:>11.2} {close:>12.2}  {}", event_strokes(t, e));
+                match t.timing_crank_deg(&r.lift, e) {
+                    Some((open, close)) => out += &format!(" {open:>11.2} {close:>12.2}"),
+                    None => out += &format!(" {:>11} {:>12}", "-", "-"),
+                }
+                out += &format!("  {}", event_strokes(t, e));
             }
             out += "\n";
         }

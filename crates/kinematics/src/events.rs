@@ -189,6 +189,47 @@ pub fn from_main(events: &[Event]) -> Vec<Event> {
     out
 }
 
+/// Cam angles (degrees in `[0, 360)`) where event `e` of a run sampled as `lift` (`lift[i]`
+/// at `i·360°/n`) rises through `at` mm and falls back through it: searched outward from the
+/// event's maximum, within its lifted interval and one sample beyond, crossings interpolated
+/// linearly between the two samples that bracket them (as the threshold crossings). `None`
+/// for an event that never closes, never exceeds `at`, or stays above it to the ends of its
+/// lifted interval (`at` below the lift between two events that do not seat).
+///
+/// # Tolerance
+///
+/// Linear interpolation on the run's grid: the error in angle is at most
+/// `h²·|v″|/(8·|v′|)` at the crossing (h the cam step), as for the threshold crossings.
+pub fn event_crossings(lift: &[f64], e: &Event, at: f64) -> Option<(f64, f64)> {
+    let n = lift.len();
+    if n == 0 || !e.closes || e.max_lift <= at {
+        return None;
+    }
+    let h = 360.0 / n as f64;
+    let idx = |deg: f64| ((deg / h).round() as usize) % n;
+    // Unwrapped indices one revolution up, so that the walk may step back across 0.
+    let lo = idx(e.lifted_deg.0) + n;
+    let hi = lo + (idx(e.lifted_deg.1) + n - (lo - n)) % n;
+    let top = lo + (idx(e.max_lift_at_deg) + n - (lo - n)) % n;
+    let v = |i: usize| lift[i % n];
+    if v(top) <= at {
+        return None;
+    }
+    let mut a = top;
+    while a > lo && v(a - 1) > at {
+        a -= 1;
+    }
+    let mut b = top;
+    while b < hi && v(b + 1) > at {
+        b += 1;
+    }
+    if v(a - 1) > at || v(b + 1) > at {
+        return None;
+    }
+    let cross = |i: usize| (i as f64 + (at - v(i)) / (v(i + 1) - v(i))) * h;
+    Some((cross(a - 1).rem_euclid(360.0), cross(b).rem_euclid(360.0)))
+}
+
 /// Index and value of the largest element.
 fn argmax(values: impl Iterator<Item = f64>) -> (usize, f64) {
     values
@@ -320,6 +361,27 @@ mod tests {
             .collect();
         assert_eq!(maxima, vec![8.0, 1.0, 2.0], "{ev:?}");
         assert!(from_main(&[]).is_empty());
+    }
+
+    #[test]
+    fn crossings_at_another_lift_match_the_closed_form() {
+        let n = 3600;
+        // Main 8 mm at 300°..100° (wraps through 0°): crossings of h·sin²(π x/len) at 1 mm and
+        // at 0.1 mm, below the threshold.
+        let lift = sampled(|d| bump(d, 300.0, 100.0, 8.0), n);
+        let zeros = vec![0.0; n];
+        let ev = find_events(&lift, &zeros, &zeros, 0.3);
+        let x = |at: f64| 160.0 / std::f64::consts::PI * (at / 8.0f64).sqrt().asin();
+        for at in [1.0, 0.1, 7.9] {
+            let (o, c) = event_crossings(&lift, &ev[0], at).unwrap();
+            // Linear interpolation on a 0.1° grid: well within 1e-3° here (|v″|/|v′| small).
+            assert!((o - (300.0 + x(at))).abs() < 2e-3, "{at}: {o}");
+            assert!((c - (100.0 - x(at))).abs() < 2e-3, "{at}: {c}");
+        }
+        assert!(event_crossings(&lift, &ev[0], 8.5).is_none());
+        // At the threshold the crossings are the event's own.
+        let (o, c) = event_crossings(&lift, &ev[0], 0.3).unwrap();
+        assert!((o - ev[0].opening_deg).abs() < 1e-9 && (c - ev[0].closing_deg).abs() < 1e-9);
     }
 
     #[test]

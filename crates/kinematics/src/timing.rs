@@ -45,6 +45,10 @@ pub struct EngineTiming {
     /// Cam angle of this shaft (degrees, in its own sense from its own zero) at gas-exchange
     /// TDC.
     pub tdc_cam_deg: f64,
+    /// The valve's opening/closing convention: the lift (mm) at which
+    /// [`EngineTiming::timing_crank_deg`] quotes the opening and closing (e.g. 1 mm, or the
+    /// 0.1 mm a timing diagram uses); `None`: at the run's threshold, as the event itself.
+    pub timing_lift: Option<f64>,
     /// The valve this shaft drives.
     pub side: Side,
 }
@@ -77,6 +81,22 @@ impl EngineTiming {
     pub fn event_crank_deg(&self, e: &Event) -> (f64, f64) {
         let open = self.crank_deg(e.opening_deg);
         (open, open + e.duration_degca)
+    }
+
+    /// Opening and closing of an event as crank angles from gas-exchange TDC (degCA) at the
+    /// timing lift ([`EngineTiming::timing_lift`]; without it at the threshold, as
+    /// [`EngineTiming::event_crank_deg`]); `lift` is the run's lift on its grid. `None` when the
+    /// event does not reach the timing lift or does not fall back through it within its
+    /// lifted interval ([`crate::events::event_crossings`]).
+    pub fn timing_crank_deg(&self, lift: &[f64], e: &Event) -> Option<(f64, f64)> {
+        match self.timing_lift {
+            None => Some(self.event_crank_deg(e)),
+            Some(at) => {
+                let (open, close) = crate::events::event_crossings(lift, e, at)?;
+                let o = self.crank_deg(open);
+                Some((o, o + 2.0 * (close - open).rem_euclid(360.0)))
+            }
+        }
     }
 
     /// Whether the whole above-threshold interval of `e` lies within `stroke`.
@@ -123,6 +143,7 @@ mod tests {
         for tdc in [-725.0, -90.0, 0.0, 37.3, 130.0, 359.9, 3600.0] {
             let t = EngineTiming {
                 tdc_cam_deg: tdc,
+                timing_lift: None,
                 side: Side::Intake,
             };
             for k in 0..3600 {
@@ -143,6 +164,7 @@ mod tests {
     fn crank_angles_and_strokes() {
         let t = EngineTiming {
             tdc_cam_deg: 120.0,
+            timing_lift: None,
             side: Side::Exhaust,
         };
         assert_eq!(t.crank_deg(120.0), 0.0);
