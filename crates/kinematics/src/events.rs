@@ -375,8 +375,14 @@ mod tests {
         for at in [1.0, 0.1, 7.9] {
             let (o, c) = event_crossings(&lift, &ev[0], at).unwrap();
             // Linear interpolation on a 0.1° grid: well within 1e-3° here (|v″|/|v′| small).
-            assert!((o - (300.0 + x(at))).abs() < 2e-3, "{at}: {o}");
-            assert!((c - (100.0 - x(at))).abs() < 2e-3, "{at}: {c}");
+            assert!(
+                (o - (300.0 + x(at)).rem_euclid(360.0)).abs() < 2e-3,
+                "{at}: {o}"
+            );
+            assert!(
+                (c - (100.0 - x(at)).rem_euclid(360.0)).abs() < 2e-3,
+                "{at}: {c}"
+            );
         }
         assert!(event_crossings(&lift, &ev[0], 8.5).is_none());
         // At the threshold the crossings are the event's own.
