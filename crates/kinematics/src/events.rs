@@ -160,6 +160,76 @@ pub fn find_events(lift: &[f64], acc: &[f64], jerk: &[f64], threshold: f64) -> V
     events
 }
 
+/// The events in the order every table and JSON lists them: the main event (the largest
+/// maximum lift; the first of equal ones) first, then the others in cam-angle order from the
+/// main event's opening. Numbered from 1 by their position here: event 1 is the main event.
+pub fn from_main(events: &[Event]) -> Vec<Event> {
+    let Some(main) = events
+        .iter()
+        .enumerate()
+        .max_by(|(i, a), (j, b)| a.max_lift.total_cmp(&b.max_lift).then(j.cmp(i)))
+        .map(|(i, _)| i)
+    else {
+        return Vec::new();
+    };
+    let origin = events[main].opening_deg;
+    let mut rest: Vec<Event> = events
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != main)
+        .map(|(_, e)| *e)
+        .collect();
+    rest.sort_by(|a, b| {
+        (a.opening_deg - origin)
+            .rem_euclid(360.0)
+            .total_cmp(&(b.opening_deg - origin).rem_euclid(360.0))
+    });
+    let mut out = vec![events[main]];
+    out.extend(rest);
+    out
+}
+
+/// Cam angles (degrees in `[0, 360)`) where event `e` of a run sampled as `lift` (`lift[i]`
+/// at `i·360°/n`) rises through `at` mm and falls back through it: searched outward from the
+/// event's maximum, within its lifted interval and one sample beyond, crossings interpolated
+/// linearly between the two samples that bracket them (as the threshold crossings). `None`
+/// for an event that never closes, never exceeds `at`, or stays above it to the ends of its
+/// lifted interval (`at` below the lift between two events that do not seat).
+///
+/// # Tolerance
+///
+/// Linear interpolation on the run's grid: the error in angle is at most
+/// `h²·|v″|/(8·|v′|)` at the crossing (h the cam step), as for the threshold crossings.
+pub fn event_crossings(lift: &[f64], e: &Event, at: f64) -> Option<(f64, f64)> {
+    let n = lift.len();
+    if n == 0 || !e.closes || e.max_lift <= at {
+        return None;
+    }
+    let h = 360.0 / n as f64;
+    let idx = |deg: f64| ((deg / h).round() as usize) % n;
+    // Unwrapped indices one revolution up, so that the walk may step back across 0.
+    let lo = idx(e.lifted_deg.0) + n;
+    let hi = lo + (idx(e.lifted_deg.1) + n - (lo - n)) % n;
+    let top = lo + (idx(e.max_lift_at_deg) + n - (lo - n)) % n;
+    let v = |i: usize| lift[i % n];
+    if v(top) <= at {
+        return None;
+    }
+    let mut a = top;
+    while a > lo && v(a - 1) > at {
+        a -= 1;
+    }
+    let mut b = top;
+    while b < hi && v(b + 1) > at {
+        b += 1;
+    }
+    if v(a - 1) > at || v(b + 1) > at {
+        return None;
+    }
+    let cross = |i: usize| (i as f64 + (at - v(i)) / (v(i + 1) - v(i))) * h;
+    Some((cross(a - 1).rem_euclid(360.0), cross(b).rem_euclid(360.0)))
+}
+
 /// Index and value of the largest element.
 fn argmax(values: impl Iterator<Item = f64>) -> (usize, f64) {
     values
@@ -271,6 +341,53 @@ mod tests {
         assert_eq!(ev.len(), 2);
         assert_eq!((ev[0].acc_max, ev[0].acc_min), (-7.0, -7.0));
         assert_eq!((ev[1].acc_max, ev[1].acc_min), (5.0, 5.0));
+    }
+
+    #[test]
+    fn the_main_event_comes_first_then_cam_angle_order_from_its_opening() {
+        let n = 3600;
+        // Main 8 mm at 300°..100° (wraps), small events at 120°..150° and 180°..240°.
+        let lift = sampled(
+            |d| {
+                bump(d, 300.0, 100.0, 8.0) + bump(d, 180.0, 240.0, 2.0) + bump(d, 120.0, 150.0, 1.0)
+            },
+            n,
+        );
+        let zeros = vec![0.0; n];
+        let ev = from_main(&find_events(&lift, &zeros, &zeros, 0.3));
+        let maxima: Vec<f64> = ev
+            .iter()
+            .map(|e| (e.max_lift * 1e6).round() / 1e6)
+            .collect();
+        assert_eq!(maxima, vec![8.0, 1.0, 2.0], "{ev:?}");
+        assert!(from_main(&[]).is_empty());
+    }
+
+    #[test]
+    fn crossings_at_another_lift_match_the_closed_form() {
+        let n = 3600;
+        // Main 8 mm at 300°..100° (wraps through 0°): crossings of h·sin²(π x/len) at 1 mm and
+        // at 0.1 mm, below the threshold.
+        let lift = sampled(|d| bump(d, 300.0, 100.0, 8.0), n);
+        let zeros = vec![0.0; n];
+        let ev = find_events(&lift, &zeros, &zeros, 0.3);
+        let x = |at: f64| 160.0 / std::f64::consts::PI * (at / 8.0f64).sqrt().asin();
+        for at in [1.0, 0.1, 7.9] {
+            let (o, c) = event_crossings(&lift, &ev[0], at).unwrap();
+            // Linear interpolation on a 0.1° grid: well within 1e-3° here (|v″|/|v′| small).
+            assert!(
+                (o - (300.0 + x(at)).rem_euclid(360.0)).abs() < 2e-3,
+                "{at}: {o}"
+            );
+            assert!(
+                (c - (100.0 - x(at)).rem_euclid(360.0)).abs() < 2e-3,
+                "{at}: {c}"
+            );
+        }
+        assert!(event_crossings(&lift, &ev[0], 8.5).is_none());
+        // At the threshold the crossings are the event's own.
+        let (o, c) = event_crossings(&lift, &ev[0], 0.3).unwrap();
+        assert!((o - ev[0].opening_deg).abs() < 1e-9 && (c - ev[0].closing_deg).abs() < 1e-9);
     }
 
     #[test]
