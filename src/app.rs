@@ -1,7 +1,10 @@
 //! The dispatcher: parses the arguments and hands each command its inputs.
 
 use crate::args::{Args, Command};
-use crate::commands::{check, compare, demo, export, loads, optimise, report, simulate, synth};
+use crate::commands::{
+    check, compare, compare_measured, demo, export, inspect, lift_table, loads, optimise, report,
+    simulate, synth,
+};
 use crate::error::AppError;
 use clap::Parser;
 use std::process::ExitCode;
@@ -93,6 +96,51 @@ pub fn run() -> Result<ExitCode, AppError> {
                 event,
                 law,
                 json,
+            },
+        ),
+        Command::LiftTable {
+            spec,
+            phase,
+            format,
+            step,
+            output,
+        } => lift_table::run(&spec, phase.as_deref(), &format, step, &output),
+        Command::CompareMeasured {
+            spec,
+            measured,
+            phase,
+            rpm,
+            angle_column,
+            lift_column,
+            angle_unit,
+            lift_unit,
+            output,
+        } => compare_measured::run(
+            &spec,
+            &compare_measured::Flags {
+                measured: &measured,
+                phase: &phase,
+                rpm,
+                angle_column,
+                lift_column,
+                angle_unit: angle_unit.as_deref(),
+                lift_unit: lift_unit.as_deref(),
+                output: &output,
+            },
+        ),
+        Command::Inspect {
+            spec,
+            cam,
+            eccentric,
+            tolerance,
+            phase,
+        } => inspect::run(
+            &spec,
+            &inspect::Flags {
+                cam: cam.as_deref(),
+                eccentric: eccentric.as_deref(),
+                tolerance,
+                phase: phase.as_deref(),
             },
         ),
         Command::Demo { output } => demo::run(&output),

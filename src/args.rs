@@ -157,6 +157,80 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Valve lift against crank angle for engine simulation, one table per phase (or one
+    /// family file): csv, openwam (lift at equal angle steps from the opening), gt (two
+    /// columns, angle and lift, for GT-POWER or Ricardo WAVE) or family (one column per
+    /// phase); lift_tables.json beside them states the crank-angle origin, the opening and
+    /// closing at 0.3, 1 and 0.15 mm and the maximum lift (docs/lift-tables.md).
+    LiftTable {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// Phase in degrees (as for `simulate`; `--control` for a static eccentric). Default:
+        /// the spec's usable range (or `eccentric.control`).
+        #[arg(long, visible_alias = "control", allow_hyphen_values = true)]
+        phase: Option<String>,
+        /// csv, openwam, gt or family.
+        #[arg(long, default_value = "csv")]
+        format: String,
+        /// Crank-angle step in degrees (default: twice the spec's cam step, 0.2).
+        #[arg(long, allow_hyphen_values = true)]
+        step: Option<f64>,
+        /// Output directory.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+    },
+    /// Compare a measured valve lift (CSV) with the simulated one at one phase: angle offset
+    /// and lift scale by least squares, lift loss at maximum, timing shift at 0.3, 1 and
+    /// 0.15 mm, RMS and largest difference; writes measured_vs_simulated.svg.
+    CompareMeasured {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// The measured lift: CSV with a header row (crank_angle_deg or cam_angle_deg or
+        /// time_s/time_ms; lift_mm or lift_um).
+        #[arg(long)]
+        measured: PathBuf,
+        /// The phase (or control angle) of the measurement, degrees.
+        #[arg(long, visible_alias = "control", allow_hyphen_values = true)]
+        phase: String,
+        /// Cam speed in rpm, for a time column (engine rpm = 2 × cam rpm).
+        #[arg(long, allow_hyphen_values = true)]
+        rpm: Option<f64>,
+        /// Header of the angle (or time) column.
+        #[arg(long)]
+        angle_column: Option<String>,
+        /// Header of the lift column.
+        #[arg(long)]
+        lift_column: Option<String>,
+        /// Unit of the angle column: cam-deg, crank-deg, s or ms (default: from its header).
+        #[arg(long)]
+        angle_unit: Option<String>,
+        /// Unit of the lift column: mm or um (default: from its header).
+        #[arg(long)]
+        lift_unit: Option<String>,
+        /// Output directory of the plot.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+    },
+    /// Inspect the parts as made: read the cam and/or eccentric disc as DXF (LINE, ARC,
+    /// CIRCLE, LWPOLYLINE) or CMM points (x, y CSV in the part frame), register each to its
+    /// nominal contour, rebuild the pitch curves and simulate; exit 1 when the lift deviates
+    /// from nominal by more than the tolerance.
+    Inspect {
+        /// The design spec (TOML).
+        spec: PathBuf,
+        /// The cam disc as made (.dxf, or .csv points).
+        #[arg(long)]
+        cam: Option<PathBuf>,
+        /// The eccentric disc as made (.dxf, or .csv points).
+        #[arg(long)]
+        eccentric: Option<PathBuf>,
+        /// Largest lift deviation allowed, mm (default 0.01).
+        #[arg(long, allow_hyphen_values = true)]
+        tolerance: Option<f64>,
+        /// Phases in degrees (as for `simulate`); default: the spec's usable range.
+        #[arg(long, visible_alias = "control", allow_hyphen_values = true)]
+        phase: Option<String>,
+    },
     /// Run the whole pipeline on the embedded reference design and write every output.
     Demo {
         /// Output directory.

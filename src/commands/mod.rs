@@ -5,8 +5,11 @@
 
 pub mod check;
 pub mod compare;
+pub mod compare_measured;
 pub mod demo;
 pub mod export;
+pub mod inspect;
+pub mod lift_table;
 pub mod loads;
 pub mod optimise;
 pub mod report;

@@ -319,6 +319,27 @@ fn command_lines(rng: &mut Rng) -> Vec<Vec<String>> {
         v(&["report", "m.toml", "-o", "out/report.html"]),
         v(&["optimise", "m.toml", "--law", "4-5-6-7"]),
         v(&["compare", "m.toml", "m.toml", "-o", "out"]),
+        v(&[
+            "lift-table",
+            "m.toml",
+            "--phase",
+            "100",
+            "--format",
+            "openwam",
+            "-o",
+            "out",
+        ]),
+        v(&[
+            "compare-measured",
+            "m.toml",
+            "--measured",
+            "meas.csv",
+            "--phase",
+            "100",
+            "-o",
+            "out",
+        ]),
+        v(&["inspect", "m.toml", "--cam", "cam.csv", "--phase", "100"]),
     ];
     // One hostile flag value on a command that takes it.
     let f = rng.pick(FLAG_VALUES);
@@ -333,12 +354,27 @@ fn command_lines(rng: &mut Rng) -> Vec<Vec<String>> {
     cmds
 }
 
+/// A plausible measured lift (a sine bump over 240 degCA) for `compare-measured`.
+const MEASURED: &str = "crank_angle_deg,lift_mm\n0,0\n30,1.1\n60,3.9\n90,7.1\n120,8.9\n150,8.9\n180,7.1\n210,3.9\n240,1.1\n270,0\n";
+
+/// A round disc of 20 mm as CMM points for `inspect --cam`.
+fn cam_points() -> String {
+    let mut s = String::from("x_mm,y_mm\n");
+    for k in 0..720 {
+        let a = (k as f64 / 2.0).to_radians();
+        s += &format!("{},{}\n", 20.0 * a.cos(), 20.0 * a.sin());
+    }
+    s
+}
+
 /// Runs every command line on `spec_text` in a fresh directory; the failures found.
 fn exercise(label: &str, spec_text: &str, rng: &mut Rng) -> Vec<String> {
     let mut failures = Vec::new();
     for args in command_lines(rng) {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("m.toml"), spec_text).unwrap();
+        std::fs::write(dir.path().join("meas.csv"), MEASURED).unwrap();
+        std::fs::write(dir.path().join("cam.csv"), cam_points()).unwrap();
         let shown = args.join(" ");
         let Some((code, stdout, stderr)) = run(&args, dir.path()) else {
             failures.push(format!(

@@ -15,6 +15,7 @@ mod readme;
 mod regression;
 mod report;
 mod reread;
+mod shop;
 mod snapshot;
 mod strategies;
 mod univalve;

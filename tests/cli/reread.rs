@@ -1,6 +1,6 @@
 //! The exported discs, re-read from their DXF files and simulated (issue 3): the reference is
 //! exported with the binary, the CONTOUR arcs of `cam_disc.dxf` and `eccentric_disc.dxf` are
-//! read back with a group-code reader written here, each disc's pitch curve is rebuilt from
+//! read back with the export crate's DXF reader (`hvvt_export::dxf_read`), each disc's pitch curve is rebuilt from
 //! the arcs alone (offset outward by the roller radius, exact for an arc, then sampled as a
 //! polar curve about the shaft) and put into the reference mechanism in place of the
 //! synthesised one.
@@ -23,6 +23,7 @@
 //! the datum line and the zero mark back and checks exactly that before it trusts the frame.
 
 use crate::{hvvt, profile, reference};
+use hvvt_export::dxf_read::{self, DxfEntity};
 use hvvt_geometry::{wrap_angle, Point, PolarCurve, Vec2};
 use hvvt_kinematics::{Eccentric, Mechanism, Run, RunOptions};
 use hvvt_synthesis::DiskProfile;
@@ -45,69 +46,23 @@ const PITCH_MARGIN: f64 = 1e-7;
 /// The export tolerance at which the 1 µm lift bound is asserted, mm.
 const TIGHT: f64 = 0.0002;
 
-/// One DXF entity of the ENTITIES section: its type and its group codes in file order.
-struct Ent {
-    kind: String,
-    codes: Vec<(i32, String)>,
+/// The entities, as the export crate's DXF reader gives them (the reader `hvvt inspect` uses).
+type Ent = DxfEntity;
+
+/// A group's number, failing the test when missing.
+trait Num {
+    fn f(&self, code: i32) -> f64;
 }
 
-impl Ent {
-    fn get(&self, code: i32) -> Option<&str> {
-        self.codes
-            .iter()
-            .find(|(c, _)| *c == code)
-            .map(|(_, v)| v.as_str())
-    }
-
+impl Num for DxfEntity {
     fn f(&self, code: i32) -> f64 {
-        let v = self
-            .get(code)
-            .unwrap_or_else(|| panic!("{}: no group {code}", self.kind));
-        v.parse()
-            .unwrap_or_else(|_| panic!("{}: group {code} {v:?} is not a number", self.kind))
-    }
-
-    fn layer(&self) -> &str {
-        self.get(8).unwrap_or("0")
+        self.number(code).unwrap_or_else(|e| panic!("{e}"))
     }
 }
 
 /// The entities of a DXF file (R12 or R2000 ASCII: pairs of lines, group code then value).
 fn entities(text: &str) -> Vec<Ent> {
-    let lines: Vec<&str> = text.lines().collect();
-    assert!(lines.len() % 2 == 0, "odd number of lines");
-    let mut out: Vec<Ent> = Vec::new();
-    let mut in_entities = false;
-    let mut section_start = false;
-    let mut current: Option<Ent> = None;
-    for pair in lines.chunks(2) {
-        let code: i32 = pair[0].trim().parse().expect("group code");
-        let value = pair[1].trim().to_string();
-        if code == 0 {
-            if let Some(e) = current.take() {
-                out.push(e);
-            }
-            section_start = value == "SECTION";
-            if value == "ENDSEC" {
-                in_entities = false;
-            } else if in_entities {
-                current = Some(Ent {
-                    kind: value,
-                    codes: Vec::new(),
-                });
-            }
-            continue;
-        }
-        if section_start && code == 2 {
-            in_entities = value == "ENTITIES";
-            section_start = false;
-            continue;
-        }
-        if let Some(e) = current.as_mut() {
-            e.codes.push((code, value));
-        }
-    }
-    out
+    dxf_read::entities(text).expect("an ASCII DXF")
 }
 
 /// One piece of the contour as read, oriented along the chain (counter-clockwise about the

@@ -98,10 +98,7 @@ impl DxfEntity {
             "ARC" => {
                 let center = Point::new(self.number(10)?, self.number(20)?);
                 let radius = radius(self)?;
-                let (a0, a1) = (
-                    self.number(50)?.to_radians(),
-                    self.number(51)?.to_radians(),
-                );
+                let (a0, a1) = (self.number(50)?.to_radians(), self.number(51)?.to_radians());
                 let mut sweep = (a1 - a0).rem_euclid(TAU);
                 if sweep == 0.0 {
                     sweep = TAU;
@@ -611,7 +608,13 @@ mod tests {
     fn bulges_are_quarter_tangents() {
         // A half circle of radius 1 from (1, 0) to (−1, 0) counter-clockwise: bulge 1.
         let p = Piece::from_bulge(Point::new(1.0, 0.0), Point::new(-1.0, 0.0), 1.0);
-        let Piece::Arc { center, radius, sweep, .. } = p else {
+        let Piece::Arc {
+            center,
+            radius,
+            sweep,
+            ..
+        } = p
+        else {
             panic!("an arc");
         };
         assert!(center.distance(Point::ORIGIN) < 1e-15 && (radius - 1.0).abs() < 1e-15);
@@ -628,7 +631,10 @@ mod tests {
         assert!(e.to_string().contains("line 5"), "{e}");
         let text = "0\nSECTION\n2\nENTITIES\n0\nLINE\n8\nCUT\n10\nnan\n20\n0\n11\n1\n21\n0\n0\nENDSEC\n0\nEOF\n";
         let e = outline(text).unwrap_err();
-        assert!(e.to_string().contains("line 5") && e.to_string().contains("group 10"), "{e}");
+        assert!(
+            e.to_string().contains("line 5") && e.to_string().contains("group 10"),
+            "{e}"
+        );
         let e = outline("0\nSECTION\n2\nENTITIES\n0\nLINE\n8\nCUT\n10\n0\n20\n0\n11\n1\n21\n0\n0\nENDSEC\n0\nEOF\n").unwrap_err();
         assert!(e.to_string().contains("no closed chain"), "{e}");
         assert!(entities("0\nEOF\n").is_err());

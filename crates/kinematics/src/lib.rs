@@ -11,11 +11,14 @@
 //! geometry from `hvvt-synthesis`.
 
 pub mod analysis;
+pub mod asmade;
 mod error;
 pub mod events;
 pub mod family;
+pub mod lift_table;
 pub mod limits;
 pub mod loads;
+pub mod measured;
 mod run;
 pub mod timing;
 pub mod windows;

@@ -15,6 +15,7 @@ pub mod law;
 mod layout;
 pub mod lift;
 pub mod optimise;
+pub mod rebuild;
 mod transfer;
 mod working;
 

@@ -1,0 +1,150 @@
+//! `hvvt inspect`: the cam and eccentric discs as made (DXF or CMM points), registered to
+//! their nominal contours, rebuilt to pitch curves and simulated against the nominal design.
+
+use crate::bounds;
+use crate::error::{AppError, EXIT_LIMIT};
+use crate::settings::SimSettings;
+use crate::spec::Loaded;
+use hvvt_export::dxf_read::{outline, MAX_DXF_BYTES};
+use hvvt_export::shop::{inspect_table, read_points, registration_line};
+use hvvt_geometry::{Point, PolarCurve};
+use hvvt_kinematics::asmade::{as_made, lift_deviation, nominal_contour, register};
+use hvvt_kinematics::{Eccentric, Mechanism};
+use hvvt_synthesis::rebuild::pitch_from_contour;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Default largest lift deviation, mm.
+pub const DEFAULT_TOLERANCE: f64 = 0.01;
+/// Spacing of the points taken along a DXF contour, mm.
+const DXF_SPACING: f64 = 0.005;
+/// Most points taken from one part.
+const MAX_POINTS: usize = 200_000;
+/// Samples of the nominal contour and of the rebuilt pitch curve per revolution (0.01°).
+const SAMPLES: usize = 36_000;
+/// Registration tolerance, mm.
+const REGISTER_TOLERANCE: f64 = 1e-9;
+
+/// The flags of `hvvt inspect`.
+pub struct Flags<'a> {
+    /// `--cam`.
+    pub cam: Option<&'a Path>,
+    /// `--eccentric`.
+    pub eccentric: Option<&'a Path>,
+    /// `--tolerance`, mm.
+    pub tolerance: Option<f64>,
+    /// `--phase`.
+    pub phase: Option<&'a str>,
+}
+
+/// Points of a part file: a DXF's outline sampled, or a CSV of points.
+fn part_points(flag: &str, path: &Path) -> Result<Vec<Point>, AppError> {
+    let shown = path.display();
+    let bytes = bounds::read_bounded(path, MAX_DXF_BYTES as u64)
+        .map_err(|e| AppError(format!("{flag} {shown}: cannot read: {e}")))?;
+    let text = String::from_utf8(bytes)
+        .map_err(|e| AppError(format!("{flag} {shown}: not UTF-8 text: {e}")))?;
+    let is_dxf = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("dxf"));
+    let pts = if is_dxf {
+        outline(&text).and_then(|c| c.points(DXF_SPACING, MAX_POINTS))
+    } else {
+        read_points(&text)
+    };
+    let pts = pts.map_err(|e| AppError(format!("{flag} {shown}: {}", plain(e))))?;
+    if pts.len() > MAX_POINTS {
+        return Err(AppError(format!(
+            "{flag} {shown}: {} points: at most {MAX_POINTS}",
+            pts.len()
+        )));
+    }
+    Ok(pts)
+}
+
+/// One part: read, registered to `pitch`'s contour, rebuilt; prints the registration.
+fn rebuild(
+    part: &str,
+    flag: &str,
+    path: &Path,
+    pitch: &PolarCurve,
+    roller: f64,
+) -> Result<PolarCurve, AppError> {
+    let shown = path.display();
+    let pts = part_points(flag, path)?;
+    let nominal = nominal_contour(pitch, roller, SAMPLES)?;
+    let reg = register(&pts, &nominal, REGISTER_TOLERANCE)
+        .map_err(|e| AppError(format!("{flag} {shown}: {e}")))?;
+    println!("{}", registration_line(part, pts.len(), &reg));
+    let moved: Vec<Point> = pts.iter().map(|p| reg.motion.apply(*p)).collect();
+    pitch_from_contour(&moved, roller, SAMPLES)
+        .map_err(|e| AppError(format!("{flag} {shown}: {part} pitch curve: {e}")))
+}
+
+/// Runs `hvvt inspect SPEC [--cam FILE] [--eccentric FILE] [--tolerance MM]`; exit 1 when
+/// the worst lift deviation exceeds the tolerance.
+///
+/// # Errors
+///
+/// No part given, a bad tolerance, an unreadable or unusable part file (named), a failed
+/// synthesis or solve.
+pub fn run(spec: &Path, f: &Flags) -> Result<ExitCode, AppError> {
+    if f.cam.is_none() && f.eccentric.is_none() {
+        return Err(AppError(
+            "give the parts to inspect: --cam FILE and/or --eccentric FILE".into(),
+        ));
+    }
+    let tolerance = f.tolerance.unwrap_or(DEFAULT_TOLERANCE);
+    if !(tolerance.is_finite() && tolerance > 0.0 && tolerance <= bounds::MAX_MM) {
+        return Err(AppError(format!(
+            "--tolerance {tolerance}: must be a positive lift deviation in mm"
+        )));
+    }
+    let loaded = Loaded::read(spec)?;
+    let settings = SimSettings::resolve(&loaded, f.phase, None, None)?;
+    let design = loaded.synthesize()?;
+    let mech = Mechanism::from_design(&design);
+    let cam = match f.cam {
+        Some(p) => Some(rebuild(
+            "cam",
+            "--cam",
+            p,
+            &design.cam.pitch,
+            design.cam.roller_radius,
+        )?),
+        None => None,
+    };
+    let ecc = match (f.eccentric, &mech.eccentric) {
+        (Some(_), Eccentric::Static { .. }) => {
+            return Err(AppError(
+                "--eccentric: the design's eccentric is static (a circle), not a disk".into(),
+            ))
+        }
+        (Some(p), Eccentric::Rotating(pitch)) => Some(rebuild(
+            "eccentric",
+            "--eccentric",
+            p,
+            pitch,
+            design.eccentric.roller_radius,
+        )?),
+        (None, _) => None,
+    };
+    let made = as_made(&mech, cam.as_ref(), ecc.as_ref())?;
+    let rows = lift_deviation(&mech, &made, &settings.phases_deg, &settings.options)?;
+    print!("{}", inspect_table(&rows, tolerance));
+    let worst = rows.iter().map(|r| r.worst).fold(0.0, f64::max);
+    Ok(if worst <= tolerance {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_LIMIT)
+    })
+}
+
+/// An export reader's message without the error kind's prefix (it already says what is wrong
+/// and where).
+fn plain(e: hvvt_export::ExportError) -> String {
+    match e {
+        hvvt_export::ExportError::InvalidArgument(m) => m,
+        e => e.to_string(),
+    }
+}
