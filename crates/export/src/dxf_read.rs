@@ -518,9 +518,8 @@ mod tests {
             Point::new(cx, cy) + Vec2::from_angle(ang) * r
         };
         let mut segments = Vec::new();
-        for k in 0..4 {
+        for (k, &(cx, cy)) in corners.iter().enumerate() {
             let from = k as f64 * q;
-            let (cx, cy) = corners[k];
             segments.push(Segment::Arc {
                 center: Point::new(cx, cy),
                 radius: r,

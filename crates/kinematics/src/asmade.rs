@@ -137,7 +137,7 @@ pub fn register(
         let step =
             solve3(a, b).ok_or_else(|| bad("the points do not fix a rigid motion".into()))?;
         angle += step[0];
-        trans = trans + Vec2::new(step[1], step[2]);
+        trans += Vec2::new(step[1], step[2]);
         if step[0].abs() * mean_r < tolerance && step[1].hypot(step[2]) < tolerance {
             break;
         }
