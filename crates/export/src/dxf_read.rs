@@ -16,6 +16,10 @@ use std::f64::consts::TAU;
 /// Largest DXF text accepted, bytes (a disc at 0.2 µm holds a few thousand arcs: well below).
 pub const MAX_DXF_BYTES: usize = 64 << 20;
 
+/// Most contour pieces read from one drawing (the chaining is quadratic in them; hvvt's discs
+/// are far fewer: one arc per few degrees of contour).
+pub const MAX_PIECES: usize = 20_000;
+
 /// Largest distance between the end of one piece and the start of the next that still joins
 /// them into a chain, mm. hvvt writes shared points to within 1e-14 mm; other writers round
 /// coordinates to 6 or more decimals.
@@ -423,6 +427,12 @@ pub fn outline(text: &str) -> Result<Contour, ExportError> {
             continue;
         }
         for p in e.pieces()? {
+            if pieces.len() >= MAX_PIECES {
+                return Err(ExportError::InvalidArgument(format!(
+                    "line {}: more than {MAX_PIECES} contour pieces",
+                    e.line
+                )));
+            }
             pieces.push((p, e.layer().to_string()));
         }
     }

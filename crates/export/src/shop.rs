@@ -11,7 +11,7 @@ use hvvt_kinematics::asmade::{PhaseDeviation, Registration};
 use hvvt_kinematics::measured::{MeasuredComparison, MeasuredLift};
 
 /// Most data rows read from a measured-lift or points file.
-pub const MAX_ROWS: usize = 1_000_000;
+pub const MAX_ROWS: usize = 100_000;
 
 /// What the angle column holds.
 #[derive(Clone, Copy, Debug, PartialEq)]
