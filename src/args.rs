@@ -224,7 +224,7 @@ pub enum Command {
         /// The eccentric disc as made (.dxf, or .csv points).
         #[arg(long)]
         eccentric: Option<PathBuf>,
-        /// Largest lift deviation allowed, mm (default 0.01).
+        /// Largest lift deviation allowed, mm (default: the spec's limits.lift_deviation, 0.01).
         #[arg(long, allow_hyphen_values = true)]
         tolerance: Option<f64>,
         /// Phases in degrees (as for `simulate`); default: the spec's usable range.

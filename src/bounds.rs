@@ -494,6 +494,7 @@ impl Loaded {
         nonneg("limits.undercut_margin", l.undercut_margin, " mm")?;
         pos("limits.wire_radius", l.wire_radius, " mm")?;
         nonneg("limits.spark_gap", l.spark_gap, " mm")?;
+        pos("limits.lift_deviation", l.lift_deviation, " mm")?;
         for (f, v) in [
             ("limits.pressure_angle_cam", l.pressure_angle_cam),
             (

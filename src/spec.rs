@@ -101,6 +101,9 @@ pub struct LimitsSpec {
     /// Smallest gap between a disk contour and the lever or rocker body, mm, checked where
     /// the spec gives `lever.outline` / `rocker.outline`. Default 0.5.
     pub clearance: f64,
+    /// Largest lift deviation of the parts as made from the nominal lift, mm (`hvvt inspect`;
+    /// `--tolerance` overrides it). Default 0.01.
+    pub lift_deviation: f64,
     /// Phase range `[from, to]` over which the limits must hold, degrees. Default
     /// `simulation.phase`.
     #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
@@ -124,6 +127,7 @@ impl Default for LimitsSpec {
             pressure_angle_eccentric: l.pressure_angle_eccentric,
             pressure_angle_rocker: l.pressure_angle_rocker,
             clearance: l.clearance,
+            lift_deviation: 0.01,
             phase: None,
             phase_step: None,
         }

@@ -14,8 +14,6 @@ use hvvt_synthesis::rebuild::pitch_from_contour;
 use std::path::Path;
 use std::process::ExitCode;
 
-/// Default largest lift deviation, mm.
-pub const DEFAULT_TOLERANCE: f64 = 0.01;
 /// Spacing of the points taken along a DXF contour, mm.
 const DXF_SPACING: f64 = 0.005;
 /// Most points taken from one part.
@@ -31,7 +29,7 @@ pub struct Flags<'a> {
     pub cam: Option<&'a Path>,
     /// `--eccentric`.
     pub eccentric: Option<&'a Path>,
-    /// `--tolerance`, mm.
+    /// `--tolerance`, mm (default `limits.lift_deviation`).
     pub tolerance: Option<f64>,
     /// `--phase`.
     pub phase: Option<&'a str>,
@@ -94,13 +92,16 @@ pub fn run(spec: &Path, f: &Flags) -> Result<ExitCode, AppError> {
             "give the parts to inspect: --cam FILE and/or --eccentric FILE".into(),
         ));
     }
-    let tolerance = f.tolerance.unwrap_or(DEFAULT_TOLERANCE);
-    if !(tolerance.is_finite() && tolerance > 0.0 && tolerance <= bounds::MAX_MM) {
-        return Err(AppError(format!(
-            "--tolerance {tolerance}: must be a positive lift deviation in mm"
-        )));
+    if let Some(t) = f.tolerance {
+        if !(t.is_finite() && t > 0.0 && t <= bounds::MAX_MM) {
+            return Err(AppError(format!(
+                "--tolerance {t}: must be a positive lift deviation in mm"
+            )));
+        }
     }
     let loaded = Loaded::read(spec)?;
+    // The spec's bound was validated when it was read.
+    let tolerance = f.tolerance.unwrap_or(loaded.spec.limits.lift_deviation);
     let settings = SimSettings::resolve(&loaded, f.phase, None, None)?;
     let design = loaded.synthesize()?;
     let mech = Mechanism::from_design(&design);
