@@ -2,7 +2,8 @@
 
 use crate::args::{Args, Command};
 use crate::commands::{
-    check, compare, demo, export, loads, optimise, report, simulate, synth, windows,
+    check, compare, compare_measured, demo, export, inspect, lift_table, loads, optimise, report,
+    simulate, synth, windows,
 };
 use crate::error::AppError;
 use clap::Parser;
@@ -110,6 +111,51 @@ pub fn run() -> Result<ExitCode, AppError> {
                 tolerance,
                 reference,
                 json,
+            },
+        ),
+        Command::LiftTable {
+            spec,
+            phase,
+            format,
+            step,
+            output,
+        } => lift_table::run(&spec, phase.as_deref(), &format, step, &output),
+        Command::CompareMeasured {
+            spec,
+            measured,
+            phase,
+            rpm,
+            angle_column,
+            lift_column,
+            angle_unit,
+            lift_unit,
+            output,
+        } => compare_measured::run(
+            &spec,
+            &compare_measured::Flags {
+                measured: &measured,
+                phase: &phase,
+                rpm,
+                angle_column,
+                lift_column,
+                angle_unit: angle_unit.as_deref(),
+                lift_unit: lift_unit.as_deref(),
+                output: &output,
+            },
+        ),
+        Command::Inspect {
+            spec,
+            cam,
+            eccentric,
+            tolerance,
+            phase,
+        } => inspect::run(
+            &spec,
+            &inspect::Flags {
+                cam: cam.as_deref(),
+                eccentric: eccentric.as_deref(),
+                tolerance,
+                phase: phase.as_deref(),
             },
         ),
         Command::Demo { output } => demo::run(&output),

@@ -56,6 +56,10 @@ const SKIPPED: &[(&str, &str)] = &[
         "cargo run --example second_event",
         "an example: .ci/run runs every example",
     ),
+    (
+        "cargo run --example inspect_parts",
+        "an example: .ci/run runs every example",
+    ),
 ];
 
 /// The output directory (or file) each subcommand writes when `-o` is not given.
