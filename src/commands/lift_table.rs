@@ -45,11 +45,11 @@ pub fn run(
     let design = loaded.synthesize()?;
     let mech = Mechanism::from_design(&design);
     let runs = simulate_family(&design, &mech, &settings.phases_deg, &settings.options)?;
-    // The spec has no engine timing yet: crank angles count from the cam's zero. A spec
-    // with `[engine]` would pass its `EngineTiming` here (TDC origin).
+    // With `[engine]` crank angles count from the gas-exchange TDC, else from the cam's zero.
+    let engine = loaded.engine();
     let tables = runs
         .iter()
-        .map(|r| LiftTable::from_run(r, &STANDARD_THRESHOLDS, None))
+        .map(|r| LiftTable::from_run(r, &STANDARD_THRESHOLDS, engine.as_ref()))
         .collect::<Result<Vec<_>, _>>()?;
     let swept = Swept::of(&mech);
     let mut out = Outputs::new();

@@ -380,3 +380,55 @@ fn a_radial_bump_moves_the_lift_by_at_most_the_gain_times_its_amplitude() {
     assert_eq!(out.status.code(), Some(2));
     assert!(err.contains("cam_points.csv: line 3"), "{err}");
 }
+
+/// With `[engine]` the lift table counts crank degrees from the gas-exchange TDC: every row of
+/// `simulate`'s CSV (its own `crank_atdc_deg` column, computed by the run table) appears in the
+/// lift table at that crank angle with the same lift.
+#[test]
+fn a_spec_with_engine_timing_gets_tables_from_tdc() {
+    let d = tempfile::tempdir().unwrap();
+    let spec = profile("exhaust-second-event.toml");
+    let (lt, sim) = (d.path().join("lt"), d.path().join("sim"));
+    ok(&[
+        "lift-table",
+        spec.to_str().unwrap(),
+        "--phase",
+        "60",
+        "--format",
+        "csv",
+        "-o",
+        lt.to_str().unwrap(),
+    ]);
+    ok(&[
+        "simulate",
+        spec.to_str().unwrap(),
+        "--phase",
+        "60",
+        "-o",
+        sim.to_str().unwrap(),
+    ]);
+    let side = std::fs::read_to_string(lt.join("lift_tables.json")).unwrap();
+    assert!(side.contains("\"origin\": \"gas-exchange TDC"), "{side}");
+    let key = |a: f64| (a * 1000.0).round() as i64;
+    let table: std::collections::HashMap<i64, f64> =
+        std::fs::read_to_string(lt.join("lift_phase_60.0.csv"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let v = nums(l);
+                (key(v[0]), v[1])
+            })
+            .collect();
+    let text = std::fs::read_to_string(sim.join("lift_phase_60.0.csv")).unwrap();
+    let mut header = text.lines().next().unwrap().split(',');
+    let atdc = header.position(|h| h == "crank_atdc_deg").unwrap();
+    let mut rows = 0;
+    for l in text.lines().skip(1) {
+        let v = nums(l);
+        assert!((-360.0..360.0).contains(&v[atdc]), "{l}");
+        assert_eq!(table.get(&key(v[atdc])), Some(&v[2]), "row {l}");
+        rows += 1;
+    }
+    assert_eq!(rows, table.len());
+}
