@@ -38,6 +38,14 @@ pub enum KinematicsError {
         /// Why.
         reason: String,
     },
+    /// A dynamics input (docs/dynamics.md) is out of range, or a run cannot reach its accuracy
+    /// within the work bound.
+    Dynamics {
+        /// The field, as a dotted path, e.g. `dynamics.seat_stiffness`.
+        field: String,
+        /// Why.
+        reason: String,
+    },
 }
 
 impl fmt::Display for KinematicsError {
@@ -50,6 +58,7 @@ impl fmt::Display for KinematicsError {
             KinematicsError::Geometry { what, source } => write!(f, "{what}: {source}"),
             KinematicsError::Option { field, reason } => write!(f, "{field}: {reason}"),
             KinematicsError::Loads { field, reason } => write!(f, "{field}: {reason}"),
+            KinematicsError::Dynamics { field, reason } => write!(f, "{field}: {reason}"),
         }
     }
 }
@@ -60,7 +69,9 @@ impl std::error::Error for KinematicsError {
             KinematicsError::Solve { source, .. } | KinematicsError::Geometry { source, .. } => {
                 Some(source)
             }
-            KinematicsError::Option { .. } | KinematicsError::Loads { .. } => None,
+            KinematicsError::Option { .. }
+            | KinematicsError::Loads { .. }
+            | KinematicsError::Dynamics { .. } => None,
         }
     }
 }

@@ -11,6 +11,7 @@
 //! geometry from `hvvt-synthesis`.
 
 pub mod analysis;
+pub mod dynamics;
 mod error;
 pub mod events;
 pub mod family;

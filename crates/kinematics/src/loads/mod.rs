@@ -26,7 +26,7 @@ mod input;
 mod motion;
 mod solve;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 pub use family::{DesignLimit, LoadsFamily, TorqueComparison, TorquePoint};
 pub use input::{

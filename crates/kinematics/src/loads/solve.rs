@@ -382,6 +382,51 @@ impl<'a> Kinetostatics<'a> {
         })
     }
 
+    /// The forces at one position per newton of pad force alone (no spring, gravity or
+    /// inertia): the valve → rocker → lever solve of [`Kinetostatics::split`] with the pad
+    /// force as its only load. Every contact force is linear in the pad force, so an elastic
+    /// model that finds a pad force `F` other than the rigid one has its contact forces at
+    /// `split.at(ω) + (F − split.at(ω).pad)·pad_response` (the dynamics model does this).
+    pub fn pad_response(&self, m: &Motion) -> Forces {
+        let l = &self.mech.layout;
+        let u = l.valve_direction;
+        let a = l.rocker.pivot;
+        let q = m.state.contact.rot.apply(l.rocker.pad_center - a);
+        let rocker_arm = (m.p3 - a).cross(m.n3);
+        let p1 = m.state.p1;
+        let p2 = m.state.p2;
+        let gdir = (l.guide.center - p1) * (1.0 / l.guide.radius);
+        let m3 = (m.p3 - p1).cross(m.n3);
+        let mat = Matrix3::new(
+            m.n1.x,
+            gdir.x,
+            m.n2.x,
+            m.n1.y,
+            gdir.y,
+            m.n2.y,
+            0.0,
+            0.0,
+            (p2 - p1).cross(m.n2),
+        );
+        let inv = mat.try_inverse().unwrap_or(Matrix3::from_element(f64::NAN));
+        let rocker = q.cross(u) / rocker_arm;
+        let f_ext = -(m.n3 * rocker);
+        let rhs = Vector3::new(-f_ext.x, -f_ext.y, m3 * rocker);
+        let x = inv * rhs;
+        let s_c = l.cam.sense.sign();
+        let s_e = l.eccentric.sense.sign();
+        Forces {
+            pad: 1.0,
+            valve_spring: 0.0,
+            cam: x[0],
+            eccentric: x[2],
+            rocker,
+            guide: x[1],
+            cam_torque: s_c * (p1 - l.cam.center).cross(m.n1) * MILLI * x[0],
+            eccentric_torque: s_e * (p2 - l.eccentric.center).cross(m.n2) * MILLI * x[2],
+        }
+    }
+
     /// The forces at one position, split into the static part and the part per ω²; the lever
     /// spring forces (static: N, or N·m for a torsion spring) go to `springs` (one per spring)
     /// when given.
