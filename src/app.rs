@@ -1,7 +1,9 @@
 //! The dispatcher: parses the arguments and hands each command its inputs.
 
 use crate::args::{Args, Command};
-use crate::commands::{check, compare, demo, export, loads, optimise, report, simulate, synth};
+use crate::commands::{
+    check, compare, demo, dynamics, export, loads, optimise, report, simulate, synth,
+};
 use crate::error::AppError;
 use clap::Parser;
 use std::process::ExitCode;
@@ -61,6 +63,21 @@ pub fn run() -> Result<ExitCode, AppError> {
             &spec,
             &output,
             &loads::Flags {
+                rpm: rpm.as_deref(),
+                phase: phase.as_deref(),
+                json,
+            },
+        ),
+        Command::Dynamics {
+            spec,
+            rpm,
+            phase,
+            output,
+            json,
+        } => dynamics::run(
+            &spec,
+            &output,
+            &dynamics::Flags {
                 rpm: rpm.as_deref(),
                 phase: phase.as_deref(),
                 json,

@@ -92,6 +92,28 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Valve-train dynamics (docs/dynamics.md, the spec's [dynamics], defaults without it):
+    /// the lumped-mass model driven by the kinematic lift at each phase and cam speed — lift
+    /// loss, timing shift, separation, seating velocity, bounce, spring surge; a summary per
+    /// phase and speed, one CSV per run.
+    Dynamics {
+        /// The design spec (TOML, with [loads]).
+        spec: PathBuf,
+        /// Cam speed in rpm: `2500`, or a range `500:2500` (step 250) or `500:2500:500`.
+        /// Default: `dynamics.speed`, else `loads.speed`.
+        #[arg(long, allow_hyphen_values = true)]
+        rpm: Option<String>,
+        /// Phase in degrees (as for `simulate`; `--control` for a static eccentric). Default:
+        /// the spec's usable range (or `eccentric.control`).
+        #[arg(long, visible_alias = "control", allow_hyphen_values = true)]
+        phase: Option<String>,
+        /// Output directory of the per-run CSV files.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+        /// Print the summary as JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Check every limit of the spec (curvature, accelerations, pressure angles, unwanted lift,
     /// continuity) over the phase range; exit 0 when all hold, 1 otherwise.
     Check {

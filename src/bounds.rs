@@ -181,6 +181,7 @@ impl Loaded {
         self.validate_parts()?;
         self.validate_settings()?;
         self.validate_limits()?;
+        self.validate_dynamics()?;
         self.design_input().map(|_| ())
     }
 

@@ -12,4 +12,5 @@ pub mod commands;
 pub mod error;
 pub mod settings;
 pub mod spec;
+pub mod spec_dynamics;
 pub mod spec_loads;

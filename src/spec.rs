@@ -59,6 +59,9 @@ pub struct Spec {
     /// `[loads]` (DESIGN §10), in `spec_loads`.
     #[serde(default)]
     pub loads: Option<crate::spec_loads::LoadsSpec>,
+    /// `[dynamics]` (docs/dynamics.md), in `spec_dynamics`.
+    #[serde(default)]
+    pub dynamics: Option<crate::spec_dynamics::DynamicsSpec>,
 }
 
 /// The `[limits]` table of the spec. Every field has a default; angles are in degrees,

@@ -6,6 +6,7 @@
 pub mod check;
 pub mod compare;
 pub mod demo;
+pub mod dynamics;
 pub mod export;
 pub mod loads;
 pub mod optimise;
@@ -110,6 +111,21 @@ pub(crate) fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluatio
             }
             e => AppError::from(e),
         })?;
+        // The dynamics rows only when the spec asks for them (a `[dynamics]` section).
+        if loaded.spec.dynamics.is_some() {
+            let d = loaded.dynamics(&l.limits.speeds_rpm)?;
+            let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+            ev.add_dynamics(&l.input, &d.input, &d.limits, threads)
+                .map_err(|e| match e {
+                    e @ hvvt_kinematics::KinematicsError::Loads { .. } => {
+                        AppError::from(loaded.loads_error(e))
+                    }
+                    e @ hvvt_kinematics::KinematicsError::Dynamics { .. } => {
+                        AppError::from(loaded.dynamics_error(e))
+                    }
+                    e => AppError::from(e),
+                })?;
+        }
     }
     Ok(ev)
 }

@@ -316,6 +316,7 @@ fn command_lines(rng: &mut Rng) -> Vec<Vec<String>> {
         v(&["simulate", "m.toml", "-o", "out"]),
         v(&["export", "m.toml", "--dxf", "out", "--point-spacing", "0.5"]),
         v(&["check", "m.toml"]),
+        v(&["dynamics", "m.toml", "-o", "out", "--rpm", "2000"]),
         v(&["report", "m.toml", "-o", "out/report.html"]),
         v(&["optimise", "m.toml", "--law", "4-5-6-7"]),
         v(&["compare", "m.toml", "m.toml", "-o", "out"]),

@@ -5,6 +5,7 @@
 
 mod check;
 mod compare;
+mod dynamics;
 mod errors;
 mod fuzz;
 mod loads;

@@ -8,6 +8,7 @@ pub mod comparison;
 pub mod design_files;
 pub mod design_report;
 pub mod dxf;
+pub mod dynamics;
 mod error;
 pub mod loads;
 pub use error::ExportError;

@@ -24,7 +24,7 @@ pub mod windows;
 pub use error::KinematicsError;
 pub use events::{find_events, Event};
 pub use family::{simulate_family, Comparison, Family, FamilyPoint, Swept};
-pub use limits::{Bound, Evaluation, LimitRow, Limits, LoadLimits, Outlines};
+pub use limits::{Bound, DynamicsLimits, Evaluation, LimitRow, Limits, LoadLimits, Outlines};
 pub use run::{Run, RunOptions, Summary};
 pub use timing::{EngineTiming, Side, Stroke};
 pub use windows::{phase_windows, EventWindow, MainWindow, PhaseWindows, WindowOptions};

@@ -686,3 +686,53 @@ pub fn load_rows(fam: &LoadsFamily, margin: f64, lim: &LoadLimits, swept: &str) 
     }
     rows
 }
+
+/// The dynamics limits of `hvvt check` (docs/dynamics.md), checked over every phase of the
+/// evaluation and every speed here.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynamicsLimits {
+    /// Largest seating velocity, m/s.
+    pub seating_velocity: f64,
+    /// Largest bounce: height above the seat after seating, mm.
+    pub bounce_height: f64,
+    /// Largest lift loss at the maximum, mm.
+    pub lift_loss: f64,
+    /// Longest separation of the train from the valve while the kinematic lift is above the
+    /// duration threshold, cam degrees.
+    pub separation: f64,
+    /// The speeds, cam rpm.
+    pub speeds_rpm: Vec<f64>,
+}
+
+impl Evaluation {
+    /// Runs the dynamics at every phase of the evaluation and every speed of `limits` (on up
+    /// to `threads` threads) and adds their rows: `dynamics.seating_velocity`,
+    /// `dynamics.bounce_height`, `dynamics.lift_loss`, `dynamics.separation`. Returns the runs.
+    ///
+    /// # Errors
+    ///
+    /// An invalid loads or dynamics input, a failed solve or run.
+    pub fn add_dynamics(
+        &mut self,
+        loads: &LoadsInput,
+        input: &crate::dynamics::DynamicsInput,
+        limits: &DynamicsLimits,
+        threads: usize,
+    ) -> Result<crate::dynamics::DynamicsFamily, KinematicsError> {
+        use crate::dynamics::{Dynamics, DynamicsFamily};
+        let ks = crate::loads::Kinetostatics::new(&self.mech, loads)?;
+        let reference = self.phases_deg.first().copied().unwrap_or(0.0).to_radians();
+        let dynamics = Dynamics::new(ks, *input, reference)?;
+        let fam = DynamicsFamily::compute(
+            &dynamics,
+            &self.phases_deg,
+            &limits.speeds_rpm,
+            self.options.threshold,
+            threads,
+        )?;
+        let swept = Swept::of(&self.mech).noun();
+        self.rows
+            .extend(crate::dynamics::limit_rows(&fam, limits, swept));
+        Ok(fam)
+    }
+}

@@ -64,3 +64,84 @@ impl DynamicsFamily {
         })
     }
 }
+
+/// The worst of `f` over the family, with "phase …, … rpm" (and the cam angle when `f` gives
+/// one) as where.
+fn worst(
+    fam: &DynamicsFamily,
+    swept: &str,
+    f: impl Fn(&DynamicsRun) -> Option<(f64, Option<f64>)>,
+) -> (Option<f64>, String) {
+    let mut best: Option<(f64, String)> = None;
+    for (p, runs) in fam.phases_deg.iter().zip(&fam.runs) {
+        for r in runs {
+            if let Some((v, at)) = f(r) {
+                if best.as_ref().is_none_or(|b| v > b.0) {
+                    let cam = at.map_or(String::new(), |a| format!("cam angle {a:.1}°, "));
+                    best = Some((v, format!("{cam}{swept} {p:.1}°, {:.0} cam rpm", r.rpm)));
+                }
+            }
+        }
+    }
+    match best {
+        Some((v, at)) => (Some(v), at),
+        None => (None, String::new()),
+    }
+}
+
+/// The dynamics rows of `hvvt check` over a family.
+pub fn limit_rows(
+    fam: &DynamicsFamily,
+    limits: &crate::limits::DynamicsLimits,
+    swept: &str,
+) -> Vec<crate::limits::LimitRow> {
+    use crate::limits::{Bound, LimitRow};
+    let row =
+        |name: &str, description: &str, (value, at): (Option<f64>, String), limit: f64, unit| {
+            LimitRow {
+                name: name.into(),
+                description: description.into(),
+                value,
+                limit,
+                bound: Bound::Max,
+                unit,
+                at,
+            }
+        };
+    vec![
+        row(
+            "dynamics.seating_velocity",
+            "largest valve seating velocity (lumped-mass dynamics)",
+            worst(fam, swept, |r| {
+                r.summary
+                    .seating_velocity
+                    .map(|e| (e.value, Some(e.at_deg)))
+            }),
+            limits.seating_velocity,
+            "m/s",
+        ),
+        row(
+            "dynamics.bounce_height",
+            "largest valve bounce off the seat after closing",
+            worst(fam, swept, |r| Some((r.summary.bounce_height, None))),
+            limits.bounce_height,
+            "mm",
+        ),
+        row(
+            "dynamics.lift_loss",
+            "largest loss of maximum lift against the kinematic lift",
+            worst(fam, swept, |r| {
+                Some((r.summary.lift_loss, Some(r.summary.max_lift.at_deg)))
+            }),
+            limits.lift_loss,
+            "mm",
+        ),
+        row(
+            "dynamics.separation",
+            "longest loss of train contact above the duration threshold (a jump)",
+            worst(fam, swept, |r| Some((r.summary.event_separation_deg, None))),
+            limits.separation,
+            "°",
+        ),
+    ]
+}

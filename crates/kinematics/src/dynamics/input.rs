@@ -139,8 +139,7 @@ impl DynamicsInput {
         }
         let n_f = std::f64::consts::TAU / self.step;
         let n = n_f.round();
-        if !(self.step > 0.0) || (n_f - n).abs() > 1e-9 * n_f || !(36.0..=36_000.0).contains(&n)
-        {
+        if !(self.step > 0.0) || (n_f - n).abs() > 1e-9 * n_f || !(36.0..=36_000.0).contains(&n) {
             return Err(bad(
                 "dynamics.step",
                 format!(

@@ -22,10 +22,9 @@ mod stiffness;
 #[cfg(test)]
 mod tests;
 
-pub use family::DynamicsFamily;
+pub use family::{limit_rows, DynamicsFamily};
 pub use input::{
-    DynamicsInput, TrainStiffness, MAX_REVOLUTIONS, MAX_SPRING_MASSES, MAX_STIFFNESS,
-    MIN_TOLERANCE,
+    DynamicsInput, TrainStiffness, MAX_REVOLUTIONS, MAX_SPRING_MASSES, MAX_STIFFNESS, MIN_TOLERANCE,
 };
 pub use model::{Excitation, Model, StateForces};
 pub use run::{integrate_revolution, simulate, DynamicsRun, DynamicsSummary, Interval, MAX_STEPS};
@@ -60,15 +59,13 @@ impl<'a> Dynamics<'a> {
         let (k, stiffness) = match input.train {
             input::TrainStiffness::Given { stiffness } => (stiffness, None),
             input::TrainStiffness::Derived { rocker, lever } => {
-                let parts = derive_train_stiffness(&ks, reference_phase, input.step, rocker, lever)?;
+                let parts =
+                    derive_train_stiffness(&ks, reference_phase, input.step, rocker, lever)?;
                 (parts.reduced, Some(parts))
             }
         };
         let l = &ks.mechanism().layout;
-        let g = ks
-            .input()
-            .gravity
-            .map_or(0.0, |g| g.dot(l.valve_direction));
+        let g = ks.input().gravity.map_or(0.0, |g| g.dot(l.valve_direction));
         let model = Model::new(&ks.input().valve, g, &input, k)?;
         Ok(Dynamics {
             ks,

@@ -2,7 +2,7 @@
 //! equations of motion and their energy.
 
 use super::input::DynamicsInput;
-use crate::loads::{Forces, Kinetostatics, SpringCurve, SplitForces, ValveTrain};
+use crate::loads::{Forces, Kinetostatics, SplitForces, SpringCurve, ValveTrain};
 use crate::KinematicsError;
 use nalgebra::{DMatrix, SymmetricEigen};
 use std::f64::consts::TAU;
@@ -314,6 +314,27 @@ impl Model {
         (valve.max(node) * KILO).sqrt() * (2.0 * zeta).max(1.0)
     }
 
+    /// The field that sets [`Model::frequency_bound`]: the seat or train stiffness against the
+    /// valve mass, or the spring mass a chain node carries.
+    pub fn stiffest_field(&self, input: &DynamicsInput) -> &'static str {
+        let n = self.spring_masses;
+        let node = if n == 0 {
+            0.0
+        } else {
+            4.0 * self.segment_rate / self.node_mass
+        };
+        let valve = (self.train_stiffness + self.seat_stiffness) / self.valve_mass;
+        if node > valve {
+            "loads.valve.spring_mass"
+        } else if self.seat_stiffness >= self.train_stiffness {
+            "dynamics.seat_stiffness"
+        } else if matches!(input.train, super::TrainStiffness::Given { .. }) {
+            "dynamics.train_stiffness"
+        } else {
+            "dynamics.rocker_stiffness"
+        }
+    }
+
     /// The spring chain's own natural frequencies with both ends held (fixed–fixed surge
     /// modes), Hz, ascending: the eigenvalues of the chain's stiffness over its masses
     /// (nalgebra's symmetric eigensolver). Empty for a massless spring.
@@ -365,8 +386,7 @@ impl Model {
             (state[n], state[d + n])
         };
         let seg = (n + 1) as f64;
-        let spring =
-            self.spring.force(seg * (lift - below)) + self.segment_damping * (v - below_v);
+        let spring = self.spring.force(seg * (lift - below)) + self.segment_damping * (v - below_v);
         StateForces {
             train,
             seat,

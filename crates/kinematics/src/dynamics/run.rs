@@ -39,8 +39,13 @@ pub struct DynamicsSummary {
     /// Dynamic minus kinematic closing angle at the threshold, cam degrees (positive: later).
     pub closing_shift_deg: Option<f64>,
     /// Where the train loses contact with the valve (pad force 0) while the kinematic lift is
-    /// positive.
+    /// above the bounce threshold (below it the valve counts as shut: the seat's own
+    /// compliance moves it by as much).
     pub separations: Vec<Interval>,
+    /// The longest separation while the kinematic lift is above the duration threshold (the
+    /// valve jumping off the train during the event, as against bouncing at the seat), cam
+    /// degrees; 0 when the train holds it.
+    pub event_separation_deg: f64,
     /// Valve speed when it first meets the seat after its maximum, m/s (magnitude), and where.
     pub seating_velocity: Option<Extreme>,
     /// Times the valve leaves the seat by more than the bounce threshold after seating.
@@ -119,32 +124,40 @@ struct Integrator<'a> {
 }
 
 impl Integrator<'_> {
-    fn eval(&mut self, theta: f64, use_tmp: bool, state: &[f64], slot: usize) {
-        let (xk, d1, _) = self.exc.at(theta);
-        let src: &[f64] = if use_tmp { &self.tmp } else { state };
-        self.model
-            .derivative(src, xk, d1 * self.omega, &mut self.k[slot]);
+    /// The excitation lift (mm) and speed (mm/s) at `theta`.
+    #[inline]
+    fn excitation(&self, theta: f64) -> (f64, f64) {
+        let (x, d1, _) = self.exc.at(theta);
+        (x, d1 * self.omega)
     }
 
-    /// One RK4 step of `dt` seconds from cam angle `theta`.
-    fn step(&mut self, theta: f64, dt: f64, state: &mut [f64]) {
+    /// One RK4 step of `dt` seconds from cam angle `theta`, where the excitation is `e0`;
+    /// returns the excitation at the step's end (the next step's start: the two middle stages
+    /// share theirs, so each step interpolates twice).
+    #[inline]
+    fn step(&mut self, theta: f64, dt: f64, state: &mut [f64], e0: (f64, f64)) -> (f64, f64) {
         let dth = dt * self.omega;
-        self.eval(theta, false, state, 0);
+        let em = self.excitation(theta + 0.5 * dth);
+        let e1 = self.excitation(theta + dth);
+        let m = self.model;
+        m.derivative(state, e0.0, e0.1, &mut self.k[0]);
         for (t, (s, k)) in self.tmp.iter_mut().zip(state.iter().zip(&self.k[0])) {
             *t = s + 0.5 * dt * k;
         }
-        self.eval(theta + 0.5 * dth, true, state, 1);
+        m.derivative(&self.tmp, em.0, em.1, &mut self.k[1]);
         for (t, (s, k)) in self.tmp.iter_mut().zip(state.iter().zip(&self.k[1])) {
             *t = s + 0.5 * dt * k;
         }
-        self.eval(theta + 0.5 * dth, true, state, 2);
+        m.derivative(&self.tmp, em.0, em.1, &mut self.k[2]);
         for (t, (s, k)) in self.tmp.iter_mut().zip(state.iter().zip(&self.k[2])) {
             *t = s + dt * k;
         }
-        self.eval(theta + dth, true, state, 3);
+        m.derivative(&self.tmp, e1.0, e1.1, &mut self.k[3]);
+        let [k0, k1, k2, k3] = &self.k;
         for (i, s) in state.iter_mut().enumerate() {
-            *s += dt / 6.0 * (self.k[0][i] + 2.0 * self.k[1][i] + 2.0 * self.k[2][i] + self.k[3][i]);
+            *s += dt / 6.0 * (k0[i] + 2.0 * k1[i] + 2.0 * k2[i] + k3[i]);
         }
+        e1
     }
 
     /// One revolution from grid point `start` with `substeps` RK4 steps per grid step.
@@ -177,16 +190,18 @@ impl Integrator<'_> {
                 r.spring.push(f.spring);
                 r.surge.push(surge);
             }
+            let mut e = self.excitation(theta_i);
             for s in 0..substeps {
                 let theta = theta_i + s as f64 * h / substeps as f64;
                 let (x0, v0) = (state[0], state[d]);
-                self.step(theta, dt, state);
+                e = self.step(theta, dt, state, e);
                 if let Some(r) = rec.as_deref_mut() {
                     let x1 = state[0];
                     let dth = h / substeps as f64;
                     if x0 >= 0.0 && x1 < 0.0 {
                         let t = x0 / (x0 - x1);
-                        r.seat_down.push((theta + t * dth, v0 + t * (state[d] - v0)));
+                        r.seat_down
+                            .push((theta + t * dth, v0 + t * (state[d] - v0)));
                     }
                     if x0 <= bounce && x1 > bounce {
                         let t = (bounce - x0) / (x1 - x0);
@@ -275,11 +290,12 @@ pub fn simulate(
     let n = exc.samples();
     let h = exc.spacing();
     let d = model.dofs();
-    let mut substeps = ((h * model.frequency_bound(input) / (omega * STEP_RULE)).ceil() as usize).max(1);
+    let mut substeps =
+        ((h * model.frequency_bound(input) / (omega * STEP_RULE)).ceil() as usize).max(1);
     let budget = |s: usize, revs: usize| (n * s * revs) as f64 <= MAX_STEPS;
     if !budget(substeps, input.max_revolutions + 3) {
         return Err(KinematicsError::Dynamics {
-            field: "dynamics".into(),
+            field: model.stiffest_field(input).into(),
             reason: format!(
                 "at {rpm} cam rpm the stiffest mode ({:.0} Hz) needs {substeps} RK4 steps per {}° \
                  step: more than {MAX_STEPS:e} steps over {} revolutions (a higher speed, fewer \
@@ -314,7 +330,7 @@ pub fn simulate(
     }
     let diverged = |s: &[f64]| !s.iter().all(|v| v.is_finite());
     if diverged(&state) {
-        return Err(diverged_error(rpm));
+        return Err(diverged_error(model, input, rpm));
     }
     let mut used = n * substeps * revolutions;
     let (fine, fine_end, estimate) = loop {
@@ -323,7 +339,7 @@ pub fn simulate(
         it.revolution(start, 2 * substeps, &mut s, bounce, Some(&mut fine));
         used += 2 * n * substeps;
         if diverged(&s) {
-            return Err(diverged_error(rpm));
+            return Err(diverged_error(model, input, rpm));
         }
         let est = coarse
             .x
@@ -394,6 +410,7 @@ pub fn simulate(
             opening_shift_deg: None,
             closing_shift_deg: None,
             separations: Vec::new(),
+            event_separation_deg: 0.0,
             seating_velocity: None,
             bounces: 0,
             bounce_height: 0.0,
@@ -401,7 +418,7 @@ pub fn simulate(
             min_contact: None,
         },
     };
-    run.summary = summarise(&run, &fine, threshold);
+    run.summary = summarise(&run, &fine, threshold, input.bounce_threshold);
     Ok(run)
 }
 
@@ -431,16 +448,17 @@ pub fn integrate_revolution(
     let mut out = Vec::with_capacity(exc.samples());
     for i in 0..exc.samples() {
         out.push(state.to_vec());
+        let mut e = it.excitation(i as f64 * h);
         for s in 0..substeps {
-            it.step((i as f64 + s as f64 / substeps as f64) * h, dt, state);
+            e = it.step((i as f64 + s as f64 / substeps as f64) * h, dt, state, e);
         }
     }
     out
 }
 
-fn diverged_error(rpm: f64) -> KinematicsError {
+fn diverged_error(model: &Model, input: &DynamicsInput, rpm: f64) -> KinematicsError {
     KinematicsError::Dynamics {
-        field: "dynamics".into(),
+        field: model.stiffest_field(input).into(),
         reason: format!("the integration diverged at {rpm} cam rpm (a stiffness or damping beyond the step rule)"),
     }
 }
@@ -468,7 +486,7 @@ fn crossing(theta: &[f64], y: &[f64], level: f64, up: bool) -> Option<f64> {
     }
 }
 
-fn summarise(run: &DynamicsRun, rec: &Record, threshold: f64) -> DynamicsSummary {
+fn summarise(run: &DynamicsRun, rec: &Record, threshold: f64, bounce: f64) -> DynamicsSummary {
     let th = &run.cam_angle;
     let n = th.len();
     let max_kin = run.kinematic_lift.iter().copied().fold(f64::MIN, f64::max);
@@ -483,10 +501,21 @@ fn summarise(run: &DynamicsRun, rec: &Record, threshold: f64) -> DynamicsSummary
         let d = crossing(th, &run.lift, threshold, up)?;
         Some((d - k).to_degrees())
     };
+    let h_deg = th.get(1).map_or(0.0, |a| a - th[0]).to_degrees();
+    let mut event_separation_deg = 0.0f64;
+    let mut run_len = 0usize;
+    for i in 0..n {
+        if run.kinematic_lift[i] > threshold && run.train_force[i] <= 0.0 {
+            run_len += 1;
+            event_separation_deg = event_separation_deg.max(run_len as f64 * h_deg);
+        } else {
+            run_len = 0;
+        }
+    }
     let mut separations = Vec::new();
     let mut open: Option<usize> = None;
     for i in 0..=n {
-        let sep = i < n && run.kinematic_lift[i] > 0.0 && run.train_force[i] <= 0.0;
+        let sep = i < n && run.kinematic_lift[i] > bounce && run.train_force[i] <= 0.0;
         match (sep, open) {
             (true, None) => open = Some(i),
             (false, Some(s)) => {
@@ -505,34 +534,29 @@ fn summarise(run: &DynamicsRun, rec: &Record, threshold: f64) -> DynamicsSummary
         Some((ts, _)) => {
             let count = rec.lift_up.iter().filter(|&&t| t > ts).count();
             let first = th.partition_point(|&t| t <= ts);
-            let h = rec.x[first.min(n)..]
-                .iter()
-                .copied()
-                .fold(0.0, f64::max);
+            let h = rec.x[first.min(n)..].iter().copied().fold(0.0, f64::max);
             (count, h)
         }
         None => (0, 0.0),
     };
     let min_contact = run.contact_forces.as_ref().map(|c| {
         let min = |k: usize| {
-            c.iter()
-                .zip(th)
-                .fold(
-                    Extreme {
-                        value: f64::INFINITY,
-                        at_deg: f64::NAN,
-                    },
-                    |b, (f, &t)| {
-                        if f[k] < b.value {
-                            Extreme {
-                                value: f[k],
-                                at_deg: deg360(t),
-                            }
-                        } else {
-                            b
+            c.iter().zip(th).fold(
+                Extreme {
+                    value: f64::INFINITY,
+                    at_deg: f64::NAN,
+                },
+                |b, (f, &t)| {
+                    if f[k] < b.value {
+                        Extreme {
+                            value: f[k],
+                            at_deg: deg360(t),
                         }
-                    },
-                )
+                    } else {
+                        b
+                    }
+                },
+            )
         };
         [min(0), min(1), min(2)]
     });
@@ -546,6 +570,7 @@ fn summarise(run: &DynamicsRun, rec: &Record, threshold: f64) -> DynamicsSummary
         opening_shift_deg: shift(true),
         closing_shift_deg: shift(false),
         separations,
+        event_separation_deg,
         seating_velocity: seating.map(|(t, v)| Extreme {
             value: v.abs() / KILO,
             at_deg: deg360(t),

@@ -32,8 +32,7 @@ pub fn line_contact_stiffness(force: f64, width: f64, r1: f64, r2: f64, e_star: 
     let f = force.max(1.0);
     let r_star = 1.0 / (1.0 / r1 + 1.0 / r2);
     let a = (4.0 * f * r_star / (PI * width * e_star)).sqrt();
-    let delta =
-        f / (PI * width * e_star) * (2.0 / 3.0 + (2.0 * r1 / a).ln() + (2.0 * r2 / a).ln());
+    let delta = f / (PI * width * e_star) * (2.0 / 3.0 + (2.0 * r1 / a).ln() + (2.0 * r2 / a).ln());
     f / delta
 }
 
@@ -69,7 +68,10 @@ pub fn derive_train_stiffness(
     for i in 0..n {
         let theta = i as f64 * TAU / n as f64;
         let s = mech.solve(theta, phase, &mut hint)?;
-        if best.as_ref().is_none_or(|(_, b): &(f64, crate::State)| s.contact.lift > b.contact.lift) {
+        if best
+            .as_ref()
+            .is_none_or(|(_, b): &(f64, crate::State)| s.contact.lift > b.contact.lift)
+        {
             best = Some((theta, s));
         }
     }
@@ -116,11 +118,7 @@ pub fn derive_train_stiffness(
         ),
     ];
     let ratios = [resp.cam, resp.eccentric, resp.rocker, resp.pad];
-    let mut compliance: f64 = contacts
-        .iter()
-        .zip(&ratios)
-        .map(|(k, r)| r * r / k)
-        .sum();
+    let mut compliance: f64 = contacts.iter().zip(&ratios).map(|(k, r)| r * r / k).sum();
     compliance += 1.0 / rocker + ratios[2] * ratios[2] / lever;
     if !(compliance.is_finite() && compliance > 0.0) {
         return Err(KinematicsError::Dynamics {

@@ -157,7 +157,8 @@ fn surge_frequencies_match_both_closed_forms() {
         assert_eq!(f.len(), n);
         // The lumped chain's own closed form: ω_j = 2√(k_seg/m_node)·sin(jπ/(2(n+1))).
         for (j, fj) in f.iter().enumerate() {
-            let w = 2.0 * (m.segment_rate * 1e3 / m.node_mass).sqrt()
+            let w = 2.0
+                * (m.segment_rate * 1e3 / m.node_mass).sqrt()
                 * ((j + 1) as f64 * PI / (2.0 * (n + 1) as f64)).sin();
             assert!(
                 (fj - w / TAU).abs() < 1e-9 * fj,
@@ -171,7 +172,10 @@ fn surge_frequencies_match_both_closed_forms() {
     assert!(errors.iter().all(|&e| e > 0.0 && e < 0.02), "{errors:?}");
     let r1 = errors[0] / errors[1];
     let r2 = errors[1] / errors[2];
-    assert!((3.8..4.2).contains(&r1) && (3.8..4.2).contains(&r2), "{r1} {r2}");
+    assert!(
+        (3.8..4.2).contains(&r1) && (3.8..4.2).contains(&r2),
+        "{r1} {r2}"
+    );
 }
 
 #[test]
@@ -209,7 +213,10 @@ fn energy_is_conserved_without_damping() {
     // Conserved up to the integration error: RK4 is fourth order between the contact changes;
     // the kinks of the one-sided contacts bring it down (1.7 measured), above first order.
     assert!(d16 < 1e-5 * e0, "energy drift {d16:e} N·mm of {e0}");
-    assert!(d4 / d16 > 4.0, "drift {d4:e} → {d16:e}: not converging at first order");
+    assert!(
+        d4 / d16 > 4.0,
+        "drift {d4:e} → {d16:e}: not converging at first order"
+    );
 }
 
 #[test]
@@ -226,7 +233,10 @@ fn excitation_interpolant_meets_its_bound() {
         worst = worst.max((x - t.sin()).abs());
         assert!((d1 - t.cos()).abs() < 1e-6 && (d2 + t.sin()).abs() < 1e-4);
     }
-    assert!(worst <= bound * 1.0001 && worst > bound * 1e-3, "{worst:e} vs {bound:e}");
+    assert!(
+        worst <= bound * 1.0001 && worst > bound * 1e-3,
+        "{worst:e} vs {bound:e}"
+    );
 }
 
 fn ks() -> Kinetostatics<'static> {
@@ -287,7 +297,10 @@ fn low_speed_converges_to_the_static_deflection() {
         .collect();
     let p1 = (e[1] / e[0]).log2();
     let p2 = (e[2] / e[1]).log2();
-    assert!((1.8..2.2).contains(&p1) && (1.8..2.2).contains(&p2), "{e:?}: {p1} {p2}");
+    assert!(
+        (1.8..2.2).contains(&p1) && (1.8..2.2).contains(&p2),
+        "{e:?}: {p1} {p2}"
+    );
     // With the 250 N preload the valve lifts only once the train carries it, at v = P/k_t
     // where the kinematic lift already moves: the quasi-static path has a kink there, and the
     // free vibration it starts (amplitude Δv/ω_n) is first order in the speed.
@@ -297,7 +310,10 @@ fn low_speed_converges_to_the_static_deflection() {
         .collect();
     let p1 = (e[1] / e[0]).log2();
     let p2 = (e[2] / e[1]).log2();
-    assert!((0.9..1.2).contains(&p1) && (0.9..1.2).contains(&p2), "{e:?}: {p1} {p2}");
+    assert!(
+        (0.9..1.2).contains(&p1) && (0.9..1.2).contains(&p2),
+        "{e:?}: {p1} {p2}"
+    );
 }
 
 #[test]
@@ -376,7 +392,10 @@ fn pad_response_is_the_linear_part_of_the_forces() {
             (fa.guide, fb.guide, r.guide),
             (fa.cam_torque, fb.cam_torque, r.cam_torque),
         ] {
-            assert!((y - x - dp * z).abs() < 1e-9 * (1.0 + y.abs()), "{th}: {x} {y} {z}");
+            assert!(
+                (y - x - dp * z).abs() < 1e-9 * (1.0 + y.abs()),
+                "{th}: {x} {y} {z}"
+            );
         }
     }
 }
@@ -384,17 +403,32 @@ fn pad_response_is_the_linear_part_of_the_forces() {
 #[test]
 fn derived_stiffness_is_the_series_of_its_parts() {
     let k = ks();
-    let p = derive_train_stiffness(&k, 100f64.to_radians(), 0.5f64.to_radians(), 15_000.0, 20_000.0)
-        .expect("stiffness");
+    let p = derive_train_stiffness(
+        &k,
+        100f64.to_radians(),
+        0.5f64.to_radians(),
+        15_000.0,
+        20_000.0,
+    )
+    .expect("stiffness");
     assert_eq!(p.ratios[3], 1.0);
-    let c: f64 = p.contacts.iter().zip(&p.ratios).map(|(k, r)| r * r / k).sum::<f64>()
+    let c: f64 = p
+        .contacts
+        .iter()
+        .zip(&p.ratios)
+        .map(|(k, r)| r * r / k)
+        .sum::<f64>()
         + 1.0 / p.rocker
         + p.ratios[2] * p.ratios[2] / p.lever;
     assert!((p.reduced - 1.0 / c).abs() < 1e-9 * p.reduced);
     // The train is softer than its stiffest part and every contact is far stiffer than the
     // rocker (Hertz line contacts of steel: 10⁵ N/mm and more).
     assert!(p.reduced < p.rocker);
-    assert!(p.contacts.iter().all(|&c| c > 5e4 && c < 5e6), "{:?}", p.contacts);
+    assert!(
+        p.contacts.iter().all(|&c| c > 5e4 && c < 5e6),
+        "{:?}",
+        p.contacts
+    );
     // Roark's approach by hand for the pad: 10 mm on a flat (100 mm), 6 mm wide, steel.
     let e = 115_384.615_384_615_4;
     let f = 400.0;
