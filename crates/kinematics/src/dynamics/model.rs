@@ -454,8 +454,7 @@ impl Model {
         let seg = (n + 1) as f64;
         let lift = x - self.seat_offset;
         let mut prev = 0.0;
-        for j in 1..=n + 1 {
-            let p = if j == n + 1 { lift } else { state[j] };
+        for &p in state[1..=n].iter().chain(std::iter::once(&lift)) {
             e += self.spring.energy(seg * (p - prev)) / seg;
             prev = p;
         }
