@@ -183,14 +183,17 @@ impl Loaded {
                 loads_speeds.to_vec()
             }
         };
-        if speeds.iter().any(|&s| !(s > 0.0)) {
+        if speeds.iter().any(|&s| !(s > 0.0 && s <= MAX_DYNAMICS_RPM)) {
             return Err(self.error(
                 if d.speed.is_some() {
                     "dynamics.speed"
                 } else {
                     "loads.speed"
                 },
-                "the dynamics needs positive cam speeds (0 rpm has no periodic response)",
+                format!(
+                    "the dynamics needs cam speeds in (0, {MAX_DYNAMICS_RPM}] rpm (0 rpm has no \
+                     periodic response)"
+                ),
             ));
         }
         let l = &d.limits;
@@ -265,5 +268,7 @@ impl Loaded {
     }
 }
 
+/// Highest cam speed of the dynamics, rpm (60 000 engine rpm: beyond any valve train).
+pub const MAX_DYNAMICS_RPM: f64 = 30_000.0;
 /// Most speeds of one dynamics sweep.
 pub const MAX_DYNAMICS_SPEEDS: usize = 100;

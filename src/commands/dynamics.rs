@@ -35,8 +35,13 @@ fn parse_rpm(s: &str) -> Result<Vec<f64>, String> {
         [a, b, st] => speed_range(*a, *b, *st),
         _ => Err(form.into()),
     }?;
-    if v.iter().any(|&x| !(x > 0.0)) {
-        return Err("the dynamics needs positive cam speeds".into());
+    if v.iter()
+        .any(|&x| !(x > 0.0 && x <= crate::spec_dynamics::MAX_DYNAMICS_RPM))
+    {
+        return Err(format!(
+            "the dynamics needs cam speeds in (0, {}] rpm",
+            crate::spec_dynamics::MAX_DYNAMICS_RPM
+        ));
     }
     if v.len() > crate::spec_dynamics::MAX_DYNAMICS_SPEEDS {
         return Err(format!(

@@ -116,7 +116,12 @@ fn bases() -> Vec<(String, String)> {
                 }
             })
             .collect();
-        (name.to_string(), light.join("\n") + "\n")
+        let mut text = light.join("\n") + "\n";
+        if *name == "opening-duration" {
+            // A [dynamics] section for the mutations to reach (check runs it at one speed).
+            text += "\n[dynamics]\ntrain_damping = 0.05\nspring_masses = 4\nseat_stiffness = 50000.0\nseat_damping = 0.3\nspeed = [2000.0, 2000.0]\n\n[dynamics.limits]\nseating_velocity = 1.0\nbounce_height = 0.05\n";
+        }
+        (name.to_string(), text)
     })
     .collect()
 }

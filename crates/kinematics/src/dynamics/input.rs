@@ -57,6 +57,9 @@ pub const MAX_SPRING_MASSES: usize = 32;
 pub const MAX_REVOLUTIONS: usize = 100;
 /// Smallest accuracy asked, mm.
 pub const MIN_TOLERANCE: f64 = 1e-7;
+/// The smallest stiffness accepted, N/mm: below it the seat or train sinks by the preload's
+/// hundreds of millimetres, nothing of a valve train.
+pub const MIN_STIFFNESS: f64 = 1.0;
 /// The largest stiffness accepted, N/mm: far beyond any valve train, and small enough that the
 /// step the stability rule asks for stays within the work bound at ordinary speeds.
 pub const MAX_STIFFNESS: f64 = 1e7;
@@ -89,12 +92,12 @@ fn bad(field: &str, reason: String) -> KinematicsError {
 }
 
 fn stiffness(field: &str, v: f64) -> Result<(), KinematicsError> {
-    if v.is_finite() && v > 0.0 && v <= MAX_STIFFNESS {
+    if v.is_finite() && (MIN_STIFFNESS..=MAX_STIFFNESS).contains(&v) {
         Ok(())
     } else {
         Err(bad(
             field,
-            format!("must be finite, > 0 and at most {MAX_STIFFNESS:e} N/mm, got {v}"),
+            format!("must lie in [{MIN_STIFFNESS}, {MAX_STIFFNESS:e}] N/mm, got {v}"),
         ))
     }
 }

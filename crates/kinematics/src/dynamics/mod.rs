@@ -24,7 +24,8 @@ mod tests;
 
 pub use family::{limit_rows, DynamicsFamily};
 pub use input::{
-    DynamicsInput, TrainStiffness, MAX_REVOLUTIONS, MAX_SPRING_MASSES, MAX_STIFFNESS, MIN_TOLERANCE,
+    DynamicsInput, TrainStiffness, MAX_REVOLUTIONS, MAX_SPRING_MASSES, MAX_STIFFNESS,
+    MIN_STIFFNESS, MIN_TOLERANCE,
 };
 pub use model::{Excitation, Model, StateForces};
 pub use run::{integrate_revolution, simulate, DynamicsRun, DynamicsSummary, Interval, MAX_STEPS};

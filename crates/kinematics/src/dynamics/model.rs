@@ -26,9 +26,9 @@ pub(crate) struct ContactData {
 ///
 /// At the grid points the excitation is the mechanism's lift and derivatives (exact to the
 /// contact solve, 1e-12 mm). Between them the interpolant's error is bounded by
-/// `Δ⁶/46080 · max|v⁽⁶⁾|` where the lift is smooth and by `Δ³/60 · |jump of v‴|` at a jerk
-/// step (Δ the spacing in radians): at 0.1° and the reference's 110 mm/rad³ jerk below 1e-7 mm,
-/// far below the model's own tolerance (tested against a closed-form lift).
+/// `Δ⁶/46080 · max|v⁽⁶⁾|` where the lift is smooth (Δ the spacing in radians; tested against a
+/// closed-form lift); in an interval holding a jerk step it is of order `Δ³·|jump of v‴|`: at
+/// 0.1° and the reference's 110 mm/rad³ jerk about 1e-6 mm, below the model's tolerance.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Excitation {
     spacing: f64,
@@ -230,10 +230,10 @@ impl Model {
         train_stiffness: f64,
     ) -> Result<Model, KinematicsError> {
         input.validate()?;
-        if !(train_stiffness.is_finite() && train_stiffness > 0.0) {
+        if !(train_stiffness.is_finite() && train_stiffness >= super::input::MIN_STIFFNESS) {
             return Err(KinematicsError::Dynamics {
                 field: "dynamics.train_stiffness".into(),
-                reason: format!("must be finite and > 0 N/mm, got {train_stiffness}"),
+                reason: format!("must be finite and ≥ 1 N/mm, got {train_stiffness}"),
             });
         }
         let n = input.spring_masses;

@@ -290,14 +290,15 @@ pub fn simulate(
     let n = exc.samples();
     let h = exc.spacing();
     let d = model.dofs();
-    let mut substeps =
-        ((h * model.frequency_bound(input) / (omega * STEP_RULE)).ceil() as usize).max(1);
-    let budget = |s: usize, revs: usize| (n * s * revs) as f64 <= MAX_STEPS;
-    if !budget(substeps, input.max_revolutions + 3) {
+    // In floating point: a hostile mass or stiffness may ask for more steps than usize holds.
+    let wanted = (h * model.frequency_bound(input) / (omega * STEP_RULE))
+        .ceil()
+        .max(1.0);
+    if !(wanted * n as f64 * (input.max_revolutions + 3) as f64 <= MAX_STEPS) {
         return Err(KinematicsError::Dynamics {
             field: model.stiffest_field(input).into(),
             reason: format!(
-                "at {rpm} cam rpm the stiffest mode ({:.0} Hz) needs {substeps} RK4 steps per {}° \
+                "at {rpm} cam rpm the stiffest mode ({:.0} Hz) needs {wanted:e} RK4 steps per {}° \
                  step: more than {MAX_STEPS:e} steps over {} revolutions (a higher speed, fewer \
                  revolutions or a softer seat/train)",
                 model.frequency_bound(input) / TAU,
@@ -306,6 +307,7 @@ pub fn simulate(
             ),
         });
     }
+    let mut substeps = wanted as usize;
     let start = start_index(exc);
     let bounce = input.bounce_threshold;
     let mut it = Integrator {
