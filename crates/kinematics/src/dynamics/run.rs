@@ -89,7 +89,8 @@ pub struct DynamicsRun {
     pub substeps: usize,
     /// Revolutions integrated before the accuracy check.
     pub revolutions: usize,
-    /// Largest change of the state over the last revolution (mm; velocities per cam radian).
+    /// Largest change of the state over the last revolution of the periodic search (mm;
+    /// velocities per cam radian).
     pub periodic_residual: f64,
     /// Whether the residual fell below the tolerance.
     pub periodic: bool,
@@ -320,13 +321,15 @@ pub fn simulate(
     let mut state = model.rest_state();
     let mut rev_start = state.clone();
     let mut revolutions = 0;
+    let mut periodic_residual = f64::INFINITY;
     let mut coarse = Record::default();
     while revolutions < input.max_revolutions {
         rev_start.copy_from_slice(&state);
         coarse = Record::default();
         it.revolution(start, substeps, &mut state, bounce, Some(&mut coarse));
         revolutions += 1;
-        if revolutions >= 2 && residual(&state, &rev_start, d, omega) <= input.tolerance {
+        periodic_residual = residual(&state, &rev_start, d, omega);
+        if revolutions >= 2 && periodic_residual <= input.tolerance {
             break;
         }
     }
@@ -335,7 +338,7 @@ pub fn simulate(
         return Err(diverged_error(model, input, rpm));
     }
     let mut used = n * substeps * revolutions;
-    let (fine, fine_end, estimate) = loop {
+    let (fine, estimate) = loop {
         let mut s = rev_start.clone();
         let mut fine = Record::default();
         it.revolution(start, 2 * substeps, &mut s, bounce, Some(&mut fine));
@@ -350,7 +353,7 @@ pub fn simulate(
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         if est <= input.tolerance {
-            break (fine, s, est);
+            break (fine, est);
         }
         if (used + 4 * n * substeps) as f64 > MAX_STEPS {
             return Err(KinematicsError::Dynamics {
@@ -367,7 +370,10 @@ pub fn simulate(
         coarse = fine;
         substeps *= 2;
     };
-    let final_residual = residual(&fine_end, &rev_start, d, omega);
+    // The finer run starts from the coarse periodic state; its own change over the revolution
+    // also holds the coarse-to-fine difference (the error estimate), so periodicity is judged
+    // on the revolutions that found it.
+    let final_residual = periodic_residual;
     let cam_angle: Vec<f64> = (0..n).map(|i| (start + i) as f64 * h).collect();
     let kinematic_lift: Vec<f64> = (0..n).map(|i| exc.lift_at(start + i)).collect();
     let lift: Vec<f64> = fine.x.iter().map(|x| x - model.seat_offset).collect();
