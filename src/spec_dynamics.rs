@@ -1,4 +1,4 @@
-//! The `[dynamics]` section of the spec (docs/dynamics.md, docs/spec.md "[dynamics]"): the
+//! The `[dynamics]` section of the spec (docs/dynamics.md, docs/spec.md, "`[dynamics]`"): the
 //! train, spring-chain and seat parameters, the integration settings, the speed range and the
 //! limits `hvvt check` holds the dynamics to; raw fields, located errors, and the conversion
 //! into the library's [`DynamicsInput`] and [`DynamicsLimits`].

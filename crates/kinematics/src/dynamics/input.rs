@@ -24,7 +24,7 @@ pub enum TrainStiffness {
     },
 }
 
-/// The dynamics input (docs/dynamics.md, docs/spec.md "[dynamics]").
+/// The dynamics input (docs/dynamics.md, docs/spec.md, "`[dynamics]`").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DynamicsInput {
     /// Train stiffness.
