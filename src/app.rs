@@ -2,7 +2,7 @@
 
 use crate::args::{Args, Command};
 use crate::commands::{
-    check, compare, compare_measured, demo, export, inspect, lift_table, loads, optimise, report,
+    check, compare, compare_measured, demo, dynamics, export, inspect, lift_table, loads, optimise, report,
     simulate, synth, windows,
 };
 use crate::error::AppError;
@@ -64,6 +64,21 @@ pub fn run() -> Result<ExitCode, AppError> {
             &spec,
             &output,
             &loads::Flags {
+                rpm: rpm.as_deref(),
+                phase: phase.as_deref(),
+                json,
+            },
+        ),
+        Command::Dynamics {
+            spec,
+            rpm,
+            phase,
+            output,
+            json,
+        } => dynamics::run(
+            &spec,
+            &output,
+            &dynamics::Flags {
                 rpm: rpm.as_deref(),
                 phase: phase.as_deref(),
                 json,

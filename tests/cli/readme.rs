@@ -60,6 +60,10 @@ const SKIPPED: &[(&str, &str)] = &[
         "cargo run --example inspect_parts",
         "an example: .ci/run runs every example",
     ),
+    (
+        "cargo run --example dynamics_map",
+        "an example: .ci/run runs every example",
+    ),
 ];
 
 /// The output directory (or file) each subcommand writes when `-o` is not given.

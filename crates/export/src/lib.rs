@@ -9,6 +9,7 @@ pub mod design_files;
 pub mod design_report;
 pub mod dxf;
 pub mod dxf_read;
+pub mod dynamics;
 mod error;
 pub mod lift_tables;
 pub mod loads;

@@ -12,6 +12,7 @@
 
 pub mod analysis;
 pub mod asmade;
+pub mod dynamics;
 mod error;
 pub mod events;
 pub mod family;
@@ -26,7 +27,7 @@ pub mod windows;
 pub use error::KinematicsError;
 pub use events::{find_events, from_main, Event};
 pub use family::{simulate_family, Comparison, Family, FamilyPoint, Swept};
-pub use limits::{Bound, Evaluation, LimitRow, Limits, LoadLimits, Outlines};
+pub use limits::{Bound, DynamicsLimits, Evaluation, LimitRow, Limits, LoadLimits, Outlines};
 pub use run::{Run, RunOptions, Summary};
 pub use timing::{EngineTiming, Side, Stroke};
 pub use windows::{phase_windows, EventWindow, MainWindow, PhaseWindows, WindowOptions};
