@@ -2,8 +2,8 @@
 
 use crate::args::{Args, Command};
 use crate::commands::{
-    check, compare, compare_measured, demo, dynamics, export, inspect, lift_table, loads, optimise, report,
-    simulate, synth, windows,
+    check, compare, compare_measured, demo, dynamics, export, inspect, lift_table, loads, optimise,
+    report, simulate, synth, windows,
 };
 use crate::error::AppError;
 use clap::Parser;
