@@ -233,3 +233,38 @@ fn bad_dynamics_input_is_located() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--rpm 0"));
 }
+
+/// The report shows the dynamics (dynamic over kinematic lift, lift loss and seating velocity
+/// against speed) only for a spec with `[dynamics]`.
+#[test]
+fn the_report_draws_the_dynamics_only_with_a_dynamics_section() {
+    let d = tempfile::tempdir().unwrap();
+    let html = d.path().join("weak.html");
+    let o = hvvt(&["report", &weak(), "-o", html.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = std::fs::read_to_string(&html).unwrap();
+    for needle in [
+        "Dynamics at speed",
+        "Dynamic and kinematic lift at phase",
+        "Lift loss at maximum against cam speed",
+        "Seating velocity against cam speed",
+    ] {
+        assert!(text.contains(needle), "{needle} missing");
+    }
+    let plain = d.path().join("plain.html");
+    let o = hvvt(&["report", &reference(), "-o", plain.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!std::fs::read_to_string(&plain)
+        .unwrap()
+        .contains("Dynamics at speed"));
+}

@@ -451,6 +451,14 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         });
         figures.extend(figs);
     }
+    if let Some(fam) = &ev.dynamics {
+        let (blocks, figs) = dynamics_section(ev, fam)?;
+        report.sections.push(Section {
+            heading: "Dynamics at speed".into(),
+            blocks,
+        });
+        figures.extend(figs);
+    }
     let cleared: Vec<&str> = ev
         .rows
         .iter()
@@ -604,6 +612,100 @@ fn loads_section(
         figures.push(f);
     }
     blocks.push(Block::Pre(crate::loads::summary_text(fam, swept)));
+    Ok((blocks, figures))
+}
+
+/// The dynamics section (docs/dynamics.md): dynamic over kinematic lift at the middle phase
+/// and up to four speeds of the range, and the lift loss and seating velocity against speed at
+/// every phase.
+fn dynamics_section(
+    ev: &Evaluation,
+    fam: &hvvt_kinematics::dynamics::DynamicsFamily,
+) -> Result<(Vec<Block>, Vec<Figure>), ExportError> {
+    let mut blocks = Vec::new();
+    let mut figures = Vec::new();
+    let mid = fam.runs.len() / 2;
+    let (Some(runs), Some(&angle)) = (fam.runs.get(mid), fam.phases_deg.get(mid)) else {
+        return Ok((blocks, figures));
+    };
+    let swept = ev.swept();
+    blocks.push(Block::Paragraph(format!(
+        "The lumped-mass valve train (docs/dynamics.md) driven by the kinematic lift, one periodic revolution per speed: the valve's lift against the kinematic one at {} {angle}°, and over the speed range the lift loss at maximum (kinematic minus dynamic) and the speed at which the valve meets its seat. The limits are those of the check table.",
+        swept.noun()
+    )));
+    let mut lift = Chart::new(
+        format!("Dynamic and kinematic lift at {} {angle}°", swept.noun()),
+        "cam angle [deg]",
+        "valve lift [mm]",
+    );
+    // Four speeds at most, spread over the range, the top one always shown.
+    let n = runs.len();
+    let m = n.min(4);
+    let picks: Vec<usize> = if m > 1 {
+        (0..m).map(|k| k * (n - 1) / (m - 1)).collect()
+    } else {
+        vec![n.saturating_sub(1)]
+    };
+    if let Some(r) = runs.first() {
+        lift.series.push(Series::line(
+            "kinematic",
+            r.cam_angle
+                .iter()
+                .map(|t| t.to_degrees())
+                .zip(r.kinematic_lift.iter().copied())
+                .collect::<Vec<_>>(),
+        ));
+    }
+    for &k in &picks {
+        let r = &runs[k];
+        lift.series.push(Series::line(
+            format!("{} rpm", r.rpm),
+            r.cam_angle
+                .iter()
+                .map(|t| t.to_degrees())
+                .zip(r.lift.iter().copied())
+                .collect::<Vec<_>>(),
+        ));
+    }
+    let mut loss = Chart::new(
+        "Lift loss at maximum against cam speed",
+        "cam speed [rpm]",
+        "lift loss [mm]",
+    );
+    let mut seat = Chart::new(
+        "Seating velocity against cam speed",
+        "cam speed [rpm]",
+        "seating velocity [m/s]",
+    );
+    for (p, runs) in fam.phases_deg.iter().zip(&fam.runs) {
+        let name = format!("{} {p}°", swept.noun());
+        loss.series.push(Series::markers(
+            name.clone(),
+            runs.iter().map(|r| (r.rpm, r.summary.lift_loss)).collect(),
+        ));
+        seat.series.push(Series::markers(
+            name,
+            runs.iter()
+                .filter_map(|r| r.summary.seating_velocity.map(|v| (r.rpm, v.value)))
+                .collect(),
+        ));
+    }
+    for (chart, row) in [(&mut loss, "lift_loss"), (&mut seat, "seating_velocity")] {
+        if let Some(r) = ev.rows.iter().find(|r| r.name == format!("dynamics.{row}")) {
+            chart
+                .limits
+                .push(LimitLine::horizontal(format!("limit {}", r.limit), r.limit));
+        }
+    }
+    for (name, ch) in [
+        ("dynamics-lift", &lift),
+        ("dynamics-lift-loss", &loss),
+        ("dynamics-seating", &seat),
+    ] {
+        let f = plot(name, ch)?;
+        blocks.push(Block::Svg(f.svg.clone()));
+        figures.push(f);
+    }
     Ok((blocks, figures))
 }
 

@@ -168,6 +168,9 @@ pub struct Evaluation {
     /// The loads over the phases and the speed range, when the spec has loads
     /// ([`Evaluation::add_loads`]).
     pub loads: Option<LoadsFamily>,
+    /// The periodic dynamics over the phases and the speed range, when the spec asks for them
+    /// ([`Evaluation::add_dynamics`]).
+    pub dynamics: Option<crate::dynamics::DynamicsFamily>,
 }
 
 /// The load limits of `hvvt check` (DESIGN §10); the smallest contact force is the loads
@@ -237,6 +240,7 @@ impl Evaluation {
             curvature,
             rows,
             loads: None,
+            dynamics: None,
         })
     }
 
@@ -771,6 +775,7 @@ impl Evaluation {
         let swept = Swept::of(&self.mech).noun();
         self.rows
             .extend(crate::dynamics::limit_rows(&fam, limits, swept));
+        self.dynamics = Some(fam.clone());
         Ok(fam)
     }
 }
