@@ -1,7 +1,9 @@
 //! The dispatcher: parses the arguments and hands each command its inputs.
 
 use crate::args::{Args, Command};
-use crate::commands::{check, compare, demo, export, loads, optimise, report, simulate, synth};
+use crate::commands::{
+    check, compare, demo, export, loads, optimise, pair, report, simulate, synth,
+};
 use crate::error::AppError;
 use clap::Parser;
 use std::process::ExitCode;
@@ -82,10 +84,18 @@ pub fn run() -> Result<ExitCode, AppError> {
         } => compare::run(&a, &b, &output, json, at_lift),
         Command::Optimise {
             spec,
+            json,
+            pair: true,
+            evaluations,
+            ..
+        } => pair::run(&spec, evaluations, json),
+        Command::Optimise {
+            spec,
             curve,
             event,
             law,
             json,
+            ..
         } => optimise::run(
             &spec,
             &optimise::Flags {

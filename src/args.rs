@@ -156,6 +156,15 @@ pub enum Command {
         /// Print the result as JSON.
         #[arg(long)]
         json: bool,
+        /// Shape both input curves together (cam rise and eccentric fall) over the phase range
+        /// for lift reduction: the smallest closing acceleration at 3 mm and above maximised,
+        /// every limit of the simulated valve motion and ≤ 105 degCA at 2 mm kept
+        /// (docs/optimise.md). Ignores --curve, --event and --law.
+        #[arg(long)]
+        pair: bool,
+        /// With --pair: most candidate evaluations (default 600, at most 5000).
+        #[arg(long)]
+        evaluations: Option<usize>,
     },
     /// Run the whole pipeline on the embedded reference design and write every output.
     Demo {

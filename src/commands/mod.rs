@@ -9,6 +9,7 @@ pub mod demo;
 pub mod export;
 pub mod loads;
 pub mod optimise;
+pub mod pair;
 pub mod report;
 pub mod simulate;
 pub mod synth;

@@ -1,6 +1,7 @@
 //! The one error type of the kinematics crate.
 
 use hvvt_geometry::GeometryError;
+use hvvt_synthesis::SynthesisError;
 use std::fmt;
 
 /// What went wrong in a simulation.
@@ -31,6 +32,14 @@ pub enum KinematicsError {
         /// Why.
         reason: String,
     },
+    /// A candidate of an optimisation could not be synthesised (e.g. a flank law that does not
+    /// close, durations that overfill the revolution).
+    Synthesis {
+        /// What was being built, e.g. "pair candidate".
+        what: &'static str,
+        /// The synthesis error.
+        source: SynthesisError,
+    },
     /// A loads input (DESIGN §10) is out of range.
     Loads {
         /// The field, as a dotted path from the loads input, e.g. `loads.valve.valve_mass`.
@@ -50,6 +59,7 @@ impl fmt::Display for KinematicsError {
             KinematicsError::Geometry { what, source } => write!(f, "{what}: {source}"),
             KinematicsError::Option { field, reason } => write!(f, "{field}: {reason}"),
             KinematicsError::Loads { field, reason } => write!(f, "{field}: {reason}"),
+            KinematicsError::Synthesis { what, source } => write!(f, "{what}: {source}"),
         }
     }
 }
@@ -60,6 +70,7 @@ impl std::error::Error for KinematicsError {
             KinematicsError::Solve { source, .. } | KinematicsError::Geometry { source, .. } => {
                 Some(source)
             }
+            KinematicsError::Synthesis { source, .. } => Some(source),
             KinematicsError::Option { .. } | KinematicsError::Loads { .. } => None,
         }
     }

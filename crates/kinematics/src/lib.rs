@@ -16,6 +16,7 @@ pub mod events;
 pub mod family;
 pub mod limits;
 pub mod loads;
+pub mod pair_optimise;
 mod run;
 pub mod timing;
 pub mod windows;

@@ -327,7 +327,7 @@ fn worst_over<T>(
     best
 }
 
-fn limit_rows(
+pub(crate) fn limit_rows(
     lim: &Limits,
     runs: &[Run],
     sweeps: &[Sweep],

@@ -1,0 +1,871 @@
+//! The superposition-aware pair optimiser: both input curves of a two-disk design shaped together
+//! so that the *simulated* valve motion (synthesis + forward solve) meets the limits at every
+//! phase of the range, and the closing acceleration of the reduced lifts is as high as allowed
+//! (the paper's lift-reduction strategy, Figure 13). docs/optimise.md gives the formulation.
+//!
+//! # Shapes
+//!
+//! The partial event of lift reduction opens on the cam's rise and closes on the eccentric's
+//! fall, so those two flanks are the design variables. Each is an acceleration law
+//! ([`FlankFamily`]): a positive lobe on `(0, t₁)`, zero acceleration on `[t₁, t₂]` (a cruise at
+//! constant velocity, so that the other disk's acceleration is not added to or taken from the
+//! flank's there) and a negative lobe on `(t₂, 1)`, with the lobe levels fixed by the closure
+//! ([`hvvt_synthesis::accel`]). A [`Flank`] is `(β, t₁, t₂)`: duration in degrees of the disk's
+//! own angle and the two fractions. The cam's fall mirrors its rise and the eccentric's rise
+//! mirrors its fall ([`hvvt_synthesis::law::Law::reversed`]); each curve keeps its plateau
+//! ([`PairProblem::plateaus_deg`]) and a base dwell fills the revolution.
+//!
+//! # Objective and constraints
+//!
+//! At each phase of the range the design is simulated ([`Run::simulate`], [`analysis::sweep`]).
+//! The objective is the smallest closing acceleration ([`analysis::closing_acceleration`]) of
+//! the members whose maximum lift is at least [`Objective::lift_floor`]; it is maximised subject
+//! to every row of [`limits::Limits`] that a design without body outlines has (acceleration
+//! extremes, zero-lift integrity, undercut and concave radii, pressure angles) and to the opening
+//! duration at [`Objective::duration_lift`] being at most [`Objective::duration_max`].
+//!
+//! The jerk row is taken **off the seat**: where the valve lands on (or leaves) the zero-lift arc
+//! while both disks move, the acceleration steps from the closing (opening) acceleration to 0.
+//! That step is the strategy's (the paper's Figure 13 quantity is its height) and is bounded by
+//! `acc_max` / `acc_min`; its jerk on a sampled run is the step over the stencil, so it grows
+//! without bound as the step shrinks and cannot be a design limit. [`SEAT_SAMPLES`] samples on
+//! each side of every change between zero and positive lift are left out of the jerk row; the
+//! seating step's height is reported as the closing acceleration.
+//!
+//! The `acc_max` row is held to `acc_max / (1 + 2/45)` ([`SEAT_OVERSHOOT`]): the 5-point
+//! stencil of [`Run::simulate`] overshoots an acceleration step by up to 2/45 of its height at
+//! the sample next to it, depending on where the seat falls between samples. A design whose
+//! sampled closing acceleration stays below the reduced limit meets `acc_max` at every cam step
+//! and phase, not only on the grid it was optimised on.
+//!
+//! # Method
+//!
+//! The six variables (β, t₁, t₂ of both flanks) are searched by Nelder–Mead (adaptive
+//! coefficients, Gao & Han 2012) on the exact-penalty function
+//! `−objective + W · Σ violationᵢ / scaleᵢ`, restarted from the best point until a restart gains
+//! less than the tolerance. A candidate that cannot be synthesised or solved is refused with a
+//! large finite value, so the simplex walks away from it. The method needs no gradients: the
+//! objective is a minimum over phases and the constraints are maxima over phases and cam angles,
+//! neither is smooth. It finds a local optimum; the result is evaluated again and its
+//! constraints are reported exactly as found ([`PairEvaluation::constraints`]).
+//!
+//! # Tolerance
+//!
+//! [`PairOptions::tolerance`] is absolute, in mm/rad² on the penalised objective: a Nelder–Mead
+//! run stops when its simplex's values are within it, the search when a restart gains less.
+//! Every figure of an evaluation is measured on the run's grid (cam step and phases of the
+//! [`PairProblem`]); docs/optimise.md and the tests bound what a finer grid adds. A search that
+//! reaches [`PairOptions::max_evaluations`] stops with `converged == false` and says so.
+//!
+//! # Speed
+//!
+//! The phases of one evaluation are simulated in parallel on the machine's cores
+//! (`std::thread::scope`: one chunk of phases per core; each phase is one independent
+//! continuation run, so the results do not depend on the split).
+
+use crate::analysis::{self, ContourCurvature, Sweep};
+use crate::family::{duration_at_lift, Family, Swept};
+use crate::limits::{self, Bound, LimitRow};
+use crate::{KinematicsError, Mechanism, Run, RunOptions};
+use hvvt_synthesis::accel::{AccelerationLaw, EndJerk};
+use hvvt_synthesis::law::Law;
+use hvvt_synthesis::lift::{LiftCurve, PieceKind, Segment};
+use hvvt_synthesis::{synthesize_cam, synthesize_eccentric, Design, SynthesisError};
+use std::time::{Duration, Instant};
+
+/// Samples on each side of a change between zero and positive lift left out of the jerk row
+/// (the jerk stencil reaches two samples; one more for the acceleration stencil's reach).
+pub const SEAT_SAMPLES: usize = 3;
+
+/// The largest overshoot of the run's 5-point acceleration stencil where the acceleration
+/// steps (a seat), as a fraction of the step: 2/45, at the sample next to the step, depending on
+/// where the step falls between samples. The `acc_max` row of a pair evaluation is held to
+/// `acc_max / (1 + SEAT_OVERSHOOT)` so that a run at any cam step or phase still meets
+/// `acc_max` at the seat (module docs).
+pub const SEAT_OVERSHOOT: f64 = 2.0 / 45.0;
+
+/// Weight of a relative constraint violation against the objective (mm/rad² per unit).
+const PENALTY_WEIGHT: f64 = 1000.0;
+
+/// Value of a candidate that cannot be synthesised or simulated.
+const REFUSED: f64 = 1e9;
+
+/// Initial simplex edges of the successive Nelder–Mead runs, as fractions of each variable's
+/// scale (the last one repeats).
+const RESTART_STEPS: [f64; 3] = [0.1, 0.04, 0.02];
+
+/// Consecutive restarts that must each gain less than the tolerance to stop.
+const QUIET_RESTARTS: usize = 1;
+
+/// The law family of a flank: a positive lobe, a cruise at zero acceleration, a negative lobe
+/// (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FlankFamily {
+    /// Knot intervals of each lobe (at least 2).
+    pub lobe_intervals: usize,
+    /// Knot intervals of the cruise (at least 1).
+    pub cruise_intervals: usize,
+    /// End condition of the acceleration spline.
+    pub ends: EndJerk,
+}
+
+impl Default for FlankFamily {
+    /// 4 intervals a lobe, 3 in the cruise, zero end jerk.
+    fn default() -> FlankFamily {
+        FlankFamily {
+            lobe_intervals: 4,
+            cruise_intervals: 3,
+            ends: EndJerk::Zero,
+        }
+    }
+}
+
+impl FlankFamily {
+    /// The law with the positive lobe on `(0, t1)`, zero on `[t1, t2]`, the negative lobe on
+    /// `(t2, 1)`: controls 1 and −1 at equally spaced knots inside each lobe, 0 at `t1`, `t2` and
+    /// the cruise's knots; the closure sets the two levels.
+    ///
+    /// # Errors
+    ///
+    /// `0 < t1 < t2 < 1` with room for the knots is needed; otherwise, and when the shape does
+    /// not close ([`AccelerationLaw::new`]), [`SynthesisError::InputCurve`].
+    pub fn law(&self, t1: f64, t2: f64) -> Result<AccelerationLaw, SynthesisError> {
+        let m = self.lobe_intervals.max(2);
+        let c = self.cruise_intervals.max(1);
+        if !(t1 > 0.0 && t2 > t1 && t2 < 1.0) {
+            return Err(SynthesisError::InputCurve {
+                curve: "pair flank".into(),
+                segment: None,
+                reason: format!("needs 0 < t1 < t2 < 1, not t1 = {t1}, t2 = {t2}"),
+            });
+        }
+        let mut knots = Vec::with_capacity(2 * m + c);
+        let mut controls = Vec::with_capacity(2 * m + c);
+        for k in 1..m {
+            knots.push(t1 * k as f64 / m as f64);
+            controls.push(1.0);
+        }
+        for k in 0..=c {
+            knots.push(t1 + (t2 - t1) * k as f64 / c as f64);
+            controls.push(0.0);
+        }
+        for k in 1..m {
+            knots.push(t2 + (1.0 - t2) * k as f64 / m as f64);
+            controls.push(-1.0);
+        }
+        AccelerationLaw::new(&knots, &controls, self.ends)
+    }
+}
+
+/// One flank of the pair: duration (degrees of the disk's own angle) and the lobe fractions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Flank {
+    /// Duration, degrees.
+    pub duration_deg: f64,
+    /// End of the positive lobe, fraction of the duration.
+    pub t1: f64,
+    /// Start of the negative lobe, fraction of the duration.
+    pub t2: f64,
+}
+
+/// The two shaped flanks: the cam's rise (its fall is the mirror) and the eccentric's fall (its
+/// rise is the mirror).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairShape {
+    /// The cam's rise.
+    pub cam_rise: Flank,
+    /// The eccentric's fall.
+    pub eccentric_fall: Flank,
+}
+
+impl PairShape {
+    fn to_vec(self) -> Vec<f64> {
+        let (c, e) = (self.cam_rise, self.eccentric_fall);
+        vec![c.duration_deg, c.t1, c.t2, e.duration_deg, e.t1, e.t2]
+    }
+
+    fn from_slice(x: &[f64]) -> PairShape {
+        PairShape {
+            cam_rise: Flank {
+                duration_deg: x[0],
+                t1: x[1],
+                t2: x[2],
+            },
+            eccentric_fall: Flank {
+                duration_deg: x[3],
+                t1: x[4],
+                t2: x[5],
+            },
+        }
+    }
+}
+
+/// What the pair maximises and the duration constraint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Objective {
+    /// Members with at least this maximum lift count in the objective, mm (the paper: 3).
+    pub lift_floor: f64,
+    /// The partial lift whose opening duration is constrained, mm (the paper: 2).
+    pub duration_lift: f64,
+    /// The largest opening duration allowed there, degCA (the paper's HVVT: 104).
+    pub duration_max: f64,
+}
+
+impl Default for Objective {
+    /// Floor 3 mm, at most 105 degCA at 2 mm.
+    fn default() -> Objective {
+        Objective {
+            lift_floor: 3.0,
+            duration_lift: 2.0,
+            duration_max: 105.0,
+        }
+    }
+}
+
+/// The pair problem: a synthesised design whose two input curves are replaced, and how it is
+/// judged.
+#[derive(Clone, Debug)]
+pub struct PairProblem {
+    /// The design as given: layout, working curve and the curves' maximum lift are kept.
+    pub base: Design,
+    /// Plateaus of the cam's and the eccentric's curve, degrees.
+    pub plateaus_deg: [f64; 2],
+    /// The flanks' law family.
+    pub family: FlankFamily,
+    /// Disk-angle step of the pitch-curve synthesis, radians.
+    pub synthesis_step: f64,
+    /// The phases evaluated, degrees.
+    pub phases_deg: Vec<f64>,
+    /// Cam step and duration threshold of the runs (the event window is the candidate's).
+    pub options: RunOptions,
+    /// The limits (jerk off the seat, module docs; clearance is not checked).
+    pub limits: limits::Limits,
+    /// The objective.
+    pub objective: Objective,
+}
+
+/// One constraint of an evaluation: a limit row, or the duration at the partial lift.
+pub type Constraint = LimitRow;
+
+/// A candidate evaluated over the phase range.
+#[derive(Clone, Debug)]
+pub struct PairEvaluation {
+    /// The shape.
+    pub shape: PairShape,
+    /// The synthesised design.
+    pub design: Design,
+    /// The family over the phases (max lift, duration, closing acceleration).
+    pub family: Family,
+    /// The cam angle of each member's closing acceleration, degrees.
+    pub closing_at_deg: Vec<Option<f64>>,
+    /// The objective: the smallest closing acceleration at or above the lift floor, mm/rad²,
+    /// with the phase where it occurs (`None` when no member reaches the floor).
+    pub objective: Option<(f64, f64)>,
+    /// The opening duration at the partial lift, degCA.
+    pub duration: Option<f64>,
+    /// Every constraint, the duration last (`duration_at_lift`).
+    pub constraints: Vec<Constraint>,
+}
+
+impl PairEvaluation {
+    /// Whether every constraint holds and the objective exists.
+    pub fn feasible(&self) -> bool {
+        self.objective.is_some() && self.constraints.iter().all(LimitRow::pass)
+    }
+
+    /// The constraints closest to binding: those within `fraction` of their limit (relative
+    /// margin), and every failed one.
+    pub fn active(&self, fraction: f64) -> Vec<&Constraint> {
+        self.constraints
+            .iter()
+            .filter(|r| {
+                r.margin()
+                    .is_some_and(|m| m < fraction * r.limit.abs().max(1e-9))
+            })
+            .collect()
+    }
+
+    /// `−objective + W·Σ relative violations` (module docs).
+    fn penalised(&self) -> f64 {
+        let violation: f64 = self
+            .constraints
+            .iter()
+            .filter_map(|r| r.margin().map(|m| (m, r.limit.abs().max(1.0))))
+            .map(|(m, s)| if m.is_nan() { 1.0 } else { (-m).max(0.0) / s })
+            .sum();
+        match self.objective {
+            Some((o, _)) => -o + PENALTY_WEIGHT * violation,
+            None => REFUSED / 10.0 + PENALTY_WEIGHT * violation,
+        }
+    }
+}
+
+/// Tolerance, budget and progress interval of the search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairOptions {
+    /// Absolute tolerance on the penalised objective, mm/rad² (module docs). Default 0.05.
+    pub tolerance: f64,
+    /// Most candidate evaluations. Default 600.
+    pub max_evaluations: usize,
+    /// Least time between two progress calls. Default 1 s.
+    pub progress_interval: Duration,
+}
+
+impl Default for PairOptions {
+    fn default() -> PairOptions {
+        PairOptions {
+            tolerance: 0.05,
+            max_evaluations: 600,
+            progress_interval: Duration::from_secs(1),
+        }
+    }
+}
+
+/// Where the search stands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairProgress {
+    /// Candidate evaluations so far.
+    pub evaluations: usize,
+    /// The best penalised value so far (−objective when feasible), mm/rad².
+    pub best: f64,
+    /// The best feasible objective so far, mm/rad².
+    pub best_feasible: Option<f64>,
+    /// Time since the search started.
+    pub elapsed: Duration,
+    /// Whether this is the last call.
+    pub done: bool,
+}
+
+/// The result of the search.
+#[derive(Clone, Debug)]
+pub struct PairOptimum {
+    /// The start, evaluated.
+    pub start: PairEvaluation,
+    /// The best candidate found, evaluated.
+    pub best: PairEvaluation,
+    /// Candidate evaluations.
+    pub evaluations: usize,
+    /// Whether the search met its tolerance within its budget.
+    pub converged: bool,
+    /// Time of the whole search.
+    pub elapsed: Duration,
+}
+
+impl PairProblem {
+    /// The problem of `base` over `phases_deg`: plateaus from its curves (the first plateau of
+    /// each, 0 without one), the default family and objective, the pitch curves synthesised at
+    /// `synthesis_step` (radians).
+    pub fn new(
+        base: Design,
+        synthesis_step: f64,
+        phases_deg: Vec<f64>,
+        options: RunOptions,
+        limits: limits::Limits,
+    ) -> PairProblem {
+        let plateau = |c: &LiftCurve| {
+            c.plateaus()
+                .first()
+                .map_or(0.0, |p| p.duration_rad().to_degrees())
+        };
+        let plateaus_deg = [plateau(&base.cam_lift), plateau(&base.eccentric_lift)];
+        PairProblem {
+            base,
+            plateaus_deg,
+            family: FlankFamily::default(),
+            synthesis_step,
+            phases_deg,
+            options,
+            limits,
+            objective: Objective::default(),
+        }
+    }
+
+    /// A start for the search: the base design's cam rise and eccentric fall durations (the
+    /// first rise from zero, the last fall to zero; 60° without one), a short strong lobe and a
+    /// long gentle one on each, a cruise between.
+    pub fn start(&self) -> PairShape {
+        let pieces = |c: &LiftCurve, kind: PieceKind| -> Option<f64> {
+            let ps = c.pieces();
+            let mut it = ps.iter().filter(|p| p.kind == kind);
+            let p = if kind == PieceKind::Rise {
+                it.next()
+            } else {
+                it.last()
+            };
+            p.map(|p| p.duration_rad().to_degrees())
+        };
+        PairShape {
+            cam_rise: Flank {
+                duration_deg: pieces(&self.base.cam_lift, PieceKind::Rise).unwrap_or(60.0),
+                t1: 0.15,
+                t2: 0.45,
+            },
+            eccentric_fall: Flank {
+                duration_deg: pieces(&self.base.eccentric_lift, PieceKind::Fall).unwrap_or(60.0),
+                t1: 0.55,
+                t2: 0.85,
+            },
+        }
+    }
+
+    /// The two input curves of `shape`: cam `[rise, plateau, fall (mirror), dwell]`, eccentric
+    /// `[rise (mirror), plateau, fall, dwell]`.
+    ///
+    /// # Errors
+    ///
+    /// A flank that does not close or durations that leave no base dwell
+    /// ([`SynthesisError::InputCurve`]).
+    pub fn curves(&self, shape: &PairShape) -> Result<(LiftCurve, LiftCurve), SynthesisError> {
+        let h = self.base.layout.valve_max_lift;
+        let curve = |name: &str,
+                     flank: &Flank,
+                     plateau: f64,
+                     fall_shaped: bool|
+         -> Result<LiftCurve, SynthesisError> {
+            let law = Law::acceleration(self.family.law(flank.t1, flank.t2)?);
+            let (rise, fall) = if fall_shaped {
+                (law.reversed(), law)
+            } else {
+                (law.clone(), law.reversed())
+            };
+            let beta = flank.duration_deg;
+            let dwell = 360.0 - 2.0 * beta - plateau;
+            if !(beta > 0.0 && dwell > 0.0) {
+                return Err(SynthesisError::InputCurve {
+                    curve: name.into(),
+                    segment: None,
+                    reason: format!(
+                        "flanks of {beta}° and a plateau of {plateau}° leave no base dwell"
+                    ),
+                });
+            }
+            LiftCurve::from_segments(
+                name,
+                h,
+                &[
+                    Segment::Rise {
+                        law: rise,
+                        duration_deg: beta,
+                        to_mm: None,
+                    },
+                    Segment::Plateau {
+                        duration_deg: plateau,
+                    },
+                    Segment::Fall {
+                        law: fall,
+                        duration_deg: beta,
+                        to_mm: None,
+                    },
+                    Segment::Dwell {
+                        duration_deg: dwell,
+                    },
+                ],
+            )
+        };
+        Ok((
+            curve("cam", &shape.cam_rise, self.plateaus_deg[0], false)?,
+            curve(
+                "eccentric",
+                &shape.eccentric_fall,
+                self.plateaus_deg[1],
+                true,
+            )?,
+        ))
+    }
+
+    /// The design of `shape`: the base design with both disks synthesised anew.
+    ///
+    /// # Errors
+    ///
+    /// As [`PairProblem::curves`], or a failed disk synthesis, as [`KinematicsError::Synthesis`].
+    pub fn design(&self, shape: &PairShape) -> Result<Design, KinematicsError> {
+        let wrap = |source| KinematicsError::Synthesis {
+            what: "pair candidate",
+            source,
+        };
+        let (cam_lift, eccentric_lift) = self.curves(shape).map_err(wrap)?;
+        let b = &self.base;
+        let cam =
+            synthesize_cam(&b.layout, |t| cam_lift.eval(t).v, self.synthesis_step).map_err(wrap)?;
+        let eccentric = synthesize_eccentric(
+            &b.layout,
+            &b.working,
+            |t| eccentric_lift.eval(t).v,
+            self.synthesis_step,
+        )
+        .map_err(wrap)?;
+        Ok(Design {
+            layout: b.layout.clone(),
+            derivations: b.derivations.clone(),
+            working: b.working.clone(),
+            cam,
+            eccentric,
+            cam_lift,
+            eccentric_lift,
+        })
+    }
+
+    /// Evaluates `shape` over the phases (module docs).
+    ///
+    /// # Errors
+    ///
+    /// A candidate that cannot be synthesised, a bad run option or a failed solve.
+    pub fn evaluate(&self, shape: &PairShape) -> Result<PairEvaluation, KinematicsError> {
+        let design = self.design(shape)?;
+        let working = self.working_curvature()?;
+        self.evaluate_design(*shape, design, working)
+    }
+
+    fn working_curvature(&self) -> Result<ContourCurvature, KinematicsError> {
+        analysis::working_curvature(&self.base.working, &self.base.layout, 200, 1000).map_err(
+            |source| KinematicsError::Geometry {
+                what: "working curve zero-lift arc",
+                source,
+            },
+        )
+    }
+
+    fn evaluate_design(
+        &self,
+        shape: PairShape,
+        design: Design,
+        working: ContourCurvature,
+    ) -> Result<PairEvaluation, KinematicsError> {
+        let mech = Mechanism::from_design(&design);
+        let options = RunOptions {
+            event: design.event_window(),
+            ..self.options
+        };
+        let (runs, sweeps) = simulate_parallel(&mech, &self.phases_deg, &options)?;
+        let curvature = [
+            analysis::disk_curvature(&design.cam),
+            analysis::disk_curvature(&design.eccentric),
+            working,
+        ];
+        let swept = Swept::of(&mech);
+        let mut rows = limits::limit_rows(&self.limits, &runs, &sweeps, &curvature, swept.noun());
+        if let Some(row) = rows.iter_mut().find(|r| r.name == "acc_max") {
+            row.limit /= 1.0 + SEAT_OVERSHOOT;
+            row.description = format!(
+                "largest valve acceleration, held to acc_max / (1 + 2/45): the seat-stencil allowance (limit {})",
+                self.limits.acc_max
+            );
+        }
+        if let Some(row) = rows.iter_mut().find(|r| r.name == "jerk_max") {
+            let (value, at) = off_seat_jerk(&runs);
+            row.description =
+                "largest |jerk| off the seat (the seating step is the closing acceleration)".into();
+            row.value = Some(value);
+            row.at = at;
+        }
+        let family = Family::from_runs(
+            "pair candidate",
+            "pair candidate",
+            swept,
+            options.threshold,
+            &runs,
+        );
+        let closing_at_deg = runs
+            .iter()
+            .map(|r| analysis::closing_acceleration(r).map(|(_, t)| t.to_degrees()))
+            .collect();
+        let ob = &self.objective;
+        let objective = family
+            .points
+            .iter()
+            .filter(|p| p.max_lift >= ob.lift_floor)
+            .filter_map(|p| p.closing_acc.map(|a| (a, p.angle_deg)))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let duration = duration_at_lift(&family.points, ob.duration_lift);
+        rows.push(LimitRow {
+            name: "duration_at_lift".into(),
+            description: format!(
+                "opening duration at {} mm partial lift (interpolated between phases)",
+                ob.duration_lift
+            ),
+            // A family that does not reach the partial lift fails the row.
+            value: Some(duration.unwrap_or(f64::NAN)),
+            limit: ob.duration_max,
+            bound: Bound::Max,
+            unit: "degCA",
+            at: match duration {
+                Some(_) => format!("{} mm partial lift", ob.duration_lift),
+                None => format!("the family does not reach {} mm", ob.duration_lift),
+            },
+        });
+        Ok(PairEvaluation {
+            shape,
+            design,
+            family,
+            closing_at_deg,
+            objective,
+            duration,
+            constraints: rows,
+        })
+    }
+
+    /// Searches the pair from `start` (module docs), calling `progress` at most every
+    /// [`PairOptions::progress_interval`] and once at the end.
+    ///
+    /// # Errors
+    ///
+    /// The start cannot be evaluated (the search needs a start it can simulate), or the
+    /// working curve's curvature cannot be measured.
+    pub fn optimise(
+        &self,
+        start: PairShape,
+        options: &PairOptions,
+        progress: &mut dyn FnMut(PairProgress),
+    ) -> Result<PairOptimum, KinematicsError> {
+        let t0 = Instant::now();
+        let working = self.working_curvature()?;
+        let first = self.evaluate_design(start, self.design(&start)?, working.clone())?;
+        let mut best = (first.penalised(), first.clone());
+        let mut evaluations = 1usize;
+        let mut last_report = Instant::now();
+        let mut best_feasible = first
+            .feasible()
+            .then(|| first.objective.map(|o| o.0))
+            .flatten();
+        let mut f = |x: &[f64]| -> f64 {
+            if evaluations >= options.max_evaluations {
+                return REFUSED;
+            }
+            evaluations += 1;
+            let shape = PairShape::from_slice(x);
+            let value = match self
+                .design(&shape)
+                .and_then(|d| self.evaluate_design(shape, d, working.clone()))
+            {
+                Ok(e) => {
+                    let v = e.penalised();
+                    if e.feasible() {
+                        let o = e.objective.map_or(f64::NEG_INFINITY, |o| o.0);
+                        best_feasible = Some(best_feasible.map_or(o, |b: f64| b.max(o)));
+                    }
+                    if v < best.0 {
+                        best = (v, e);
+                    }
+                    v
+                }
+                Err(_) => REFUSED,
+            };
+            if last_report.elapsed() >= options.progress_interval {
+                last_report = Instant::now();
+                progress(PairProgress {
+                    evaluations,
+                    best: best.0,
+                    best_feasible,
+                    elapsed: t0.elapsed(),
+                    done: false,
+                });
+            }
+            value
+        };
+        // Each variable's scale for the simplex: degrees for durations, the fraction itself.
+        let scales = [20.0, 0.5, 0.5, 20.0, 0.5, 0.5];
+        let mut x = start.to_vec();
+        let mut fx = f64::INFINITY;
+        let mut quiet = 0usize;
+        let mut converged = false;
+        for k in 0.. {
+            let step = RESTART_STEPS[k.min(RESTART_STEPS.len() - 1)];
+            let edges: Vec<f64> = scales.iter().map(|s| s * step).collect();
+            let r = nelder_mead(&mut f, &x, &edges, options.tolerance);
+            let gain = fx - r.f;
+            let run_converged = r.converged;
+            if r.f < fx {
+                x = r.x;
+                fx = r.f;
+            }
+            if !run_converged {
+                break;
+            }
+            if gain.is_finite() && gain < options.tolerance {
+                quiet += 1;
+                if quiet >= QUIET_RESTARTS {
+                    converged = true;
+                    break;
+                }
+            } else {
+                quiet = 0;
+            }
+        }
+        let evaluations_done = evaluations;
+        progress(PairProgress {
+            evaluations: evaluations_done,
+            best: best.0,
+            best_feasible,
+            elapsed: t0.elapsed(),
+            done: true,
+        });
+        Ok(PairOptimum {
+            start: first,
+            best: best.1,
+            evaluations: evaluations_done,
+            converged,
+            elapsed: t0.elapsed(),
+        })
+    }
+}
+
+/// Runs and sweeps at every phase, the phases split over the machine's cores (module docs).
+fn simulate_parallel(
+    mech: &Mechanism,
+    phases_deg: &[f64],
+    options: &RunOptions,
+) -> Result<(Vec<Run>, Vec<Sweep>), KinematicsError> {
+    let one = |p: f64| -> Result<(Run, Sweep), KinematicsError> {
+        let mut run = Run::simulate(mech, p.to_radians(), options)?;
+        run.summary.phase_deg = p;
+        let sweep = analysis::sweep(mech, p.to_radians(), options.step)?;
+        Ok((run, sweep))
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = phases_deg.len().div_ceil(cores.max(1)).max(1);
+    let results: Vec<Result<Vec<(Run, Sweep)>, KinematicsError>> = std::thread::scope(|s| {
+        let handles: Vec<_> = phases_deg
+            .chunks(chunk)
+            .map(|c| s.spawn(move || c.iter().map(|&p| one(p)).collect()))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| match h.join() {
+                Ok(r) => r,
+                Err(e) => std::panic::resume_unwind(e),
+            })
+            .collect()
+    });
+    let mut runs = Vec::with_capacity(phases_deg.len());
+    let mut sweeps = Vec::with_capacity(phases_deg.len());
+    for r in results {
+        for (run, sweep) in r? {
+            runs.push(run);
+            sweeps.push(sweep);
+        }
+    }
+    Ok((runs, sweeps))
+}
+
+/// The largest |jerk| over all runs, leaving out [`SEAT_SAMPLES`] samples on each side of every
+/// change between zero and positive lift, with "cam angle, phase" where it occurs.
+pub fn off_seat_jerk(runs: &[Run]) -> (f64, String) {
+    let (mut best, mut at) = (0.0f64, "-".to_string());
+    for r in runs {
+        let n = r.lift.len();
+        let open: Vec<bool> = r.lift.iter().map(|&v| v > 1e-9).collect();
+        let mut near = vec![false; n];
+        for i in 0..n {
+            if open[i] != open[(i + 1) % n] {
+                for k in 0..=2 * SEAT_SAMPLES {
+                    near[(i + n + k - SEAT_SAMPLES) % n] = true;
+                }
+                near[(i + SEAT_SAMPLES + 1) % n] = true;
+            }
+        }
+        for i in 0..n {
+            let j = r.jerk[i].abs();
+            if !near[i] && (j > best || j.is_nan()) {
+                best = j;
+                at = format!(
+                    "cam angle {:.1}°, phase {:.1}°",
+                    r.cam_angle[i].to_degrees(),
+                    r.summary.phase_deg
+                );
+            }
+        }
+    }
+    (best, at)
+}
+
+/// What a Nelder–Mead run ends with.
+struct NmResult {
+    x: Vec<f64>,
+    f: f64,
+    converged: bool,
+}
+
+/// Nelder–Mead minimisation from `x0` with an axis-aligned initial simplex of edges `edges`,
+/// adaptive coefficients (Gao & Han 2012), until the spread of the simplex's values is within
+/// `tol` (absolute) or `f` refuses every point (the evaluation budget is spent: not converged).
+fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], edges: &[f64], tol: f64) -> NmResult {
+    let n = x0.len();
+    let nf = n as f64;
+    let (alpha, beta, gamma, delta) = (
+        1.0,
+        1.0 + 2.0 / nf,
+        0.75 - 1.0 / (2.0 * nf),
+        1.0 - 1.0 / nf.max(2.0),
+    );
+    let mut simplex: Vec<(Vec<f64>, f64)> = Vec::with_capacity(n + 1);
+    simplex.push((x0.to_vec(), f(x0)));
+    for (i, e) in edges.iter().enumerate() {
+        let mut x = x0.to_vec();
+        x[i] += e;
+        let fx = f(&x);
+        simplex.push((x, fx));
+    }
+    let point = |c: &[f64], d: &[f64], t: f64| -> Vec<f64> {
+        c.iter().zip(d).map(|(ci, di)| ci + t * (di - ci)).collect()
+    };
+    loop {
+        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+        if simplex[n].1 - simplex[0].1 <= tol {
+            let (x, fx) = simplex.swap_remove(0);
+            return NmResult {
+                x,
+                f: fx,
+                converged: fx < REFUSED,
+            };
+        }
+        if simplex.iter().skip(1).all(|v| v.1 >= REFUSED) && simplex[0].1 < REFUSED {
+            // Either every neighbour is refused (budget spent, or a corner of the feasible
+            // set); the caller reads the budget.
+            let (x, fx) = simplex.swap_remove(0);
+            return NmResult {
+                x,
+                f: fx,
+                converged: false,
+            };
+        }
+        let mut c = vec![0.0; n];
+        for (x, _) in &simplex[..n] {
+            for (ci, xi) in c.iter_mut().zip(x) {
+                *ci += xi / nf;
+            }
+        }
+        let worst = simplex[n].0.clone();
+        let fw = simplex[n].1;
+        let xr = point(&c, &worst, -alpha);
+        let fr = f(&xr);
+        if fr < simplex[0].1 {
+            let xe = point(&c, &worst, -alpha * beta);
+            let fe = f(&xe);
+            simplex[n] = if fe < fr { (xe, fe) } else { (xr, fr) };
+            continue;
+        }
+        if fr < simplex[n - 1].1 {
+            simplex[n] = (xr, fr);
+            continue;
+        }
+        let (xc, fc) = if fr < fw {
+            let xc = point(&c, &xr, gamma);
+            let fc = f(&xc);
+            (xc, fc)
+        } else {
+            let xc = point(&c, &worst, gamma);
+            let fc = f(&xc);
+            (xc, fc)
+        };
+        if fc < fr.min(fw) {
+            simplex[n] = (xc, fc);
+            continue;
+        }
+        let best = simplex[0].0.clone();
+        for v in simplex.iter_mut().skip(1) {
+            let x = point(&best, &v.0, delta);
+            let fx = f(&x);
+            *v = (x, fx);
+        }
+    }
+}
