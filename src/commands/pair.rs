@@ -3,8 +3,9 @@
 //! the reduced lifts is as high as allowed (`hvvt_kinematics::pair_optimise`, docs/optimise.md).
 //!
 //! The search simulates at a cam step of [`SEARCH_STEP_DEG`] (or the spec's, if coarser) and the
-//! spec's phases; the best shape, its durations rounded to 1e-6°, is evaluated again at the
-//! spec's own cam step, and that evaluation is what is printed and pasted.
+//! spec's phase range at a step of at most [`SEARCH_PHASE_STEP_DEG`]; the best shape, its durations rounded to 1e-6°, is evaluated again at the
+//! spec's own cam step against the limits themselves (no seat-stencil allowance), and that
+//! evaluation is what is printed and pasted.
 
 use crate::error::AppError;
 use crate::settings::SimSettings;
@@ -23,6 +24,11 @@ use std::time::{Duration, Instant};
 
 /// Cam step of the search, degrees (the final evaluation uses the spec's).
 pub const SEARCH_STEP_DEG: f64 = 0.25;
+
+/// Largest phase step of the search and the result, degrees: the closing acceleration dips
+/// between phases 5° apart (on the lift-reduction profile by 2 mm/rad² between 125° and 130°),
+/// so the spec's range is resampled at this step when its own is coarser.
+pub const SEARCH_PHASE_STEP_DEG: f64 = 2.5;
 
 /// Default and largest `--evaluations` (docs/spec.md, "Bounds").
 pub const DEFAULT_EVALUATIONS: usize = 600;
@@ -65,9 +71,9 @@ fn rounded(s: PairShape) -> PairShape {
 /// be simulated, a best shape that fails to re-evaluate.
 pub fn run(spec: &Path, evaluations: Option<usize>, json: bool) -> Result<ExitCode, AppError> {
     let max_evaluations = evaluations.unwrap_or(DEFAULT_EVALUATIONS);
-    if !(2..=MAX_EVALUATIONS).contains(&max_evaluations) {
+    if !(1..=MAX_EVALUATIONS).contains(&max_evaluations) {
         return Err(AppError(format!(
-            "--evaluations {max_evaluations}: must be 2..={MAX_EVALUATIONS} (each is one \
+            "--evaluations {max_evaluations}: must be 1..={MAX_EVALUATIONS} (each is one \
              simulation of the whole phase range)"
         )));
     }
@@ -85,10 +91,11 @@ pub fn run(spec: &Path, evaluations: Option<usize>, json: bool) -> Result<ExitCo
     let search_step = final_options.step.max(SEARCH_STEP_DEG.to_radians());
     // The search step must divide the revolution like every run step.
     let search_step = 360f64.to_radians() / (360f64.to_radians() / search_step).round();
+    let phases = search_phases(&settings.phases_deg);
     let mut problem = PairProblem::new(
         design,
         synthesis_step,
-        settings.phases_deg.clone(),
+        phases,
         RunOptions {
             step: search_step,
             ..final_options
@@ -119,6 +126,9 @@ pub fn run(spec: &Path, evaluations: Option<usize>, json: bool) -> Result<ExitCo
         .map_err(|e| kin_error(loaded, e))?;
     // The reported result: the best shape, rounded as pasted, at the spec's own step.
     problem.options = final_options;
+    // On its own grid the result is held to acc_max itself: the allowance made the search's
+    // grid stand for every grid (docs/optimise.md).
+    problem.seat_allowance = 0.0;
     let best_shape = rounded(found.best.shape);
     let best = problem
         .evaluate(&best_shape)
@@ -150,6 +160,25 @@ pub fn run(spec: &Path, evaluations: Option<usize>, json: bool) -> Result<ExitCo
     out.write_all(text.as_bytes())
         .map_err(|e| AppError(format!("stdout: {e}")))?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The spec's phase range at its own step, or at [`SEARCH_PHASE_STEP_DEG`] where that is
+/// finer (equal steps from the first phase to the last).
+fn search_phases(spec: &[f64]) -> Vec<f64> {
+    let (Some(&a), Some(&b)) = (spec.first(), spec.last()) else {
+        return spec.to_vec();
+    };
+    let coarsest = spec
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(0.0f64, f64::max);
+    if coarsest <= SEARCH_PHASE_STEP_DEG {
+        return spec.to_vec();
+    }
+    let n = ((b - a) / SEARCH_PHASE_STEP_DEG).ceil() as usize;
+    (0..=n)
+        .map(|k| a + (b - a) * k as f64 / n as f64)
+        .collect()
 }
 
 /// One pasted segment: kind, law, duration in micro-degrees, valve acceleration shape and knots.

@@ -318,6 +318,7 @@ fn command_lines(rng: &mut Rng) -> Vec<Vec<String>> {
         v(&["check", "m.toml"]),
         v(&["report", "m.toml", "-o", "out/report.html"]),
         v(&["optimise", "m.toml", "--law", "4-5-6-7"]),
+        v(&["optimise", "m.toml", "--pair", "--evaluations", "1"]),
         v(&["compare", "m.toml", "m.toml", "-o", "out"]),
     ];
     // One hostile flag value on a command that takes it.

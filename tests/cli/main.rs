@@ -10,6 +10,7 @@ mod fuzz;
 mod loads;
 mod optimise;
 mod outputs;
+mod pair;
 mod pipeline;
 mod readme;
 mod regression;

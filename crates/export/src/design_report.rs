@@ -10,7 +10,8 @@ use crate::summary::summary_table;
 use crate::ExportError;
 use hvvt_geometry::{Point, Rot, Vec2};
 use hvvt_kinematics::analysis::{self, ContourCurvature};
-use hvvt_kinematics::{Evaluation, LimitRow, Limits, Run, Swept};
+use hvvt_kinematics::family::duration_at_lift;
+use hvvt_kinematics::{Evaluation, Family, LimitRow, Limits, Run, Swept};
 use hvvt_synthesis::DiskProfile;
 use std::fmt::Write as _;
 
@@ -319,6 +320,9 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
     let mut blocks = vec![Block::Paragraph(
         "The paper's Figure 13: how the phase trades maximum lift, duration and closing acceleration (the largest acceleration from the maximum lift until the valve seats).".into(),
     )];
+    if ev.swept() == Swept::Phase {
+        blocks.push(Block::Paragraph(figure13_against_paper(ev, lim.acc_max)));
+    }
     for (name, ch) in [
         ("fig13-lift-duration", &f13a),
         ("fig13-closing-acceleration", &f13b),
@@ -812,4 +816,31 @@ fn comb_drawing(c: &ContourCurvature) -> String {
         );
     all.push(Point::new(left, top + 3.0 * fs));
     svg_frame(&all, "hvvt-comb", 600, &body, &labels)
+}
+
+/// The paper's Figure 13 numbers for lift reduction against this design's: the duration at
+/// 2 mm partial lift (interpolated between the phases, as `hvvt compare` does) and the smallest
+/// closing acceleration of the members at 3 mm and above.
+fn figure13_against_paper(ev: &Evaluation, acc_max: f64) -> String {
+    let fam = Family::from_runs("", "", Swept::Phase, ev.options.threshold, &ev.runs);
+    let d2 = match duration_at_lift(&fam.points, 2.0) {
+        Some(d) => format!("opens for {d:.1} degCA at 2 mm partial lift"),
+        None => "does not pass 2 mm partial lift over these phases".into(),
+    };
+    let floor = fam
+        .points
+        .iter()
+        .filter(|p| p.max_lift >= 3.0)
+        .filter_map(|p| p.closing_acc.map(|a| (a, p.max_lift)))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let acc = match floor {
+        Some((a, lift)) => format!(
+            "its smallest closing acceleration at 3 mm of lift and above is {a:.1} mm/rad² ({:.0} % of a_max = {acc_max}, at {lift:.2} mm)",
+            100.0 * a / acc_max
+        ),
+        None => "no member reaches 3 mm".into(),
+    };
+    format!(
+        "Against the paper (lift reduction, Figure 13: HVVT opens for 104 degCA at 2 mm partial lift where UniValve needs 160, and closes at the 70 mm/rad² limit already from 3 mm): over the phases shown this design {d2}; {acc}."
+    )
 }

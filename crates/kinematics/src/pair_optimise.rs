@@ -242,6 +242,10 @@ pub struct PairProblem {
     pub limits: limits::Limits,
     /// The objective.
     pub objective: Objective,
+    /// The `acc_max` row is held to `acc_max / (1 + seat_allowance)` ([`SEAT_OVERSHOOT`] from
+    /// [`PairProblem::new`], for the search; 0 to judge a design against `acc_max` itself on one
+    /// grid).
+    pub seat_allowance: f64,
 }
 
 /// One constraint of an evaluation: a limit row, or the duration at the partial lift.
@@ -377,6 +381,7 @@ impl PairProblem {
             options,
             limits,
             objective: Objective::default(),
+            seat_allowance: SEAT_OVERSHOOT,
         }
     }
 
@@ -544,12 +549,14 @@ impl PairProblem {
         ];
         let swept = Swept::of(&mech);
         let mut rows = limits::limit_rows(&self.limits, &runs, &sweeps, &curvature, swept.noun());
-        if let Some(row) = rows.iter_mut().find(|r| r.name == "acc_max") {
-            row.limit /= 1.0 + SEAT_OVERSHOOT;
-            row.description = format!(
-                "largest valve acceleration, held to acc_max / (1 + 2/45): the seat-stencil allowance (limit {})",
-                self.limits.acc_max
-            );
+        if self.seat_allowance != 0.0 {
+            if let Some(row) = rows.iter_mut().find(|r| r.name == "acc_max") {
+                row.limit /= 1.0 + self.seat_allowance;
+                row.description = format!(
+                    "largest valve acceleration, held to acc_max / (1 + {:.4}): the seat-stencil allowance (acc_max {})",
+                    self.seat_allowance, self.limits.acc_max
+                );
+            }
         }
         if let Some(row) = rows.iter_mut().find(|r| r.name == "jerk_max") {
             let (value, at) = off_seat_jerk(&runs);
@@ -867,5 +874,117 @@ fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], edges: &[f64], tol:
             let fx = f(&x);
             *v = (x, fx);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::Summary;
+
+    /// The run's 5-point second-derivative stencil on `f` at `x`, spacing 1.
+    fn stencil(f: &dyn Fn(f64) -> f64, x: f64) -> f64 {
+        (-f(x - 2.0) + 16.0 * f(x - 1.0) - 30.0 * f(x) + 16.0 * f(x + 1.0) - f(x + 2.0)) / 12.0
+    }
+
+    #[test]
+    fn the_seat_overshoot_is_the_stencils_worst_over_every_offset() {
+        // A closing at unit acceleration seats at 0 and stays there: f″ steps from 1 to 0.
+        let f = |x: f64| if x < 0.0 { 0.5 * x * x } else { 0.0 };
+        let mut worst = f64::NEG_INFINITY;
+        for i in 0..=10_000 {
+            let e = i as f64 / 10_000.0;
+            for k in -4..=4 {
+                worst = worst.max(stencil(&f, k as f64 + e));
+            }
+        }
+        // The scan's worst is 1 + 2/45 (the constant's value), to the scan's resolution.
+        assert!((worst - (1.0 + SEAT_OVERSHOOT)).abs() < 1e-6, "{worst}");
+        // Away from the step the stencil is exact on a parabola.
+        assert!((stencil(&f, -5.3) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn flank_family_has_a_lobe_a_cruise_and_a_lobe_and_closes() {
+        let fam = FlankFamily::default();
+        let law = fam.law(0.2, 0.3).unwrap();
+        let e1 = law.eval(1.0);
+        assert!((e1.v - 1.0).abs() < 1e-12 && e1.d1.abs() < 1e-12);
+        let knots = law.knots();
+        let acc = law.accelerations();
+        for (k, a) in knots.iter().zip(&acc) {
+            if *k < 0.2 - 1e-12 {
+                assert!(*a > 0.0, "{k}: {a}");
+            } else if *k > 0.3 + 1e-12 {
+                assert!(*a < 0.0, "{k}: {a}");
+            } else {
+                assert_eq!(*a, 0.0, "{k}");
+            }
+        }
+        assert_eq!(knots.len(), 2 * (fam.lobe_intervals - 1) + fam.cruise_intervals + 1);
+        // A shorter positive lobe must be stronger to give the same velocity (closure).
+        let short = fam.law(0.15, 0.3).unwrap().coefficients().ca_max;
+        assert!(short > law.coefficients().ca_max);
+        assert!(fam.law(0.5, 0.4).is_err() && fam.law(0.0, 0.4).is_err());
+        assert!(fam.law(0.2, 1.0).is_err());
+    }
+
+    fn run_of(lift: Vec<f64>, jerk: Vec<f64>) -> Run {
+        let n = lift.len();
+        let h = std::f64::consts::TAU / n as f64;
+        Run {
+            phase: 0.0,
+            cam_angle: (0..n).map(|i| i as f64 * h).collect(),
+            velocity: vec![0.0; n],
+            acceleration: vec![0.0; n],
+            jerk,
+            summary: Summary {
+                phase_deg: 100.0,
+                max_lift: 1.0,
+                max_lift_at_deg: 0.0,
+                duration_degca: 0.0,
+                acc_max: 0.0,
+                acc_min: 0.0,
+                unwanted_lift: None,
+                unwanted_at_deg: None,
+            },
+            lift,
+            events: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn off_seat_jerk_leaves_out_the_seat_and_nothing_else() {
+        let n = 360;
+        // Open on samples 100..200; jerk spikes at both changes and a bump at 150.
+        let lift: Vec<f64> = (0..n)
+            .map(|i| if (100..200).contains(&i) { 1.0 } else { 0.0 })
+            .collect();
+        let mut jerk = vec![1.0; n];
+        for i in [97, 99, 100, 102, 197, 199, 200, 202] {
+            jerk[i] = 1e6;
+        }
+        jerk[150] = 40.0;
+        let (v, at) = off_seat_jerk(&[run_of(lift.clone(), jerk.clone())]);
+        assert_eq!(v, 40.0);
+        assert!(at.contains("cam angle 150.0°, phase 100.0°"), "{at}");
+        // Four samples from a change count again.
+        jerk[150] = 1.0;
+        jerk[95] = 50.0;
+        assert_eq!(off_seat_jerk(&[run_of(lift, jerk)]).0, 50.0);
+    }
+
+    #[test]
+    fn nelder_mead_finds_the_minimum_of_a_quadratic_to_its_tolerance() {
+        let mut calls = 0;
+        let mut f = |x: &[f64]| {
+            calls += 1;
+            (x[0] - 1.0).powi(2) + 10.0 * (x[1] + 2.0).powi(2) + 0.5 * (x[0] - 1.0) * (x[1] + 2.0)
+        };
+        let r = nelder_mead(&mut f, &[0.0, 0.0], &[0.5, 0.5], 1e-12);
+        assert!(r.converged);
+        assert!(r.f < 1e-10, "{}", r.f);
+        assert!((r.x[0] - 1.0).abs() < 1e-4 && (r.x[1] + 2.0).abs() < 1e-4, "{:?}", r.x);
+        assert!(calls < 2000);
     }
 }

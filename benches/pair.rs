@@ -1,0 +1,46 @@
+//! Speed of one candidate evaluation of the pair optimiser (`hvvt optimise --pair`) on
+//! profiles/lift-reduction.toml: both pitch curves synthesised, 14 phases simulated (run and
+//! pressure-angle sweep) at the search's 0.25° and at the spec's 0.1°, every constraint taken.
+//!
+//! `cargo bench --bench pair`. Figures go in the closing notes, never in tests.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use hvvt::spec::Loaded;
+use hvvt_kinematics::pair_optimise::PairProblem;
+use hvvt_kinematics::RunOptions;
+use std::hint::black_box;
+use std::path::Path;
+
+fn problem(step_deg: f64) -> PairProblem {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/lift-reduction.toml");
+    let loaded = Loaded::read(&path).expect("lift-reduction spec");
+    let design = loaded.synthesize().expect("lift-reduction synthesises");
+    let phases: Vec<f64> = (0..=13).map(|k| 75.0 + 5.0 * k as f64).collect();
+    PairProblem::new(
+        design,
+        loaded.spec.synthesis.step.to_radians(),
+        phases,
+        RunOptions {
+            step: step_deg.to_radians(),
+            threshold: 0.3,
+            event: None,
+        },
+        loaded.limits(),
+    )
+}
+
+fn bench(c: &mut Criterion) {
+    for step in [0.25, 0.1] {
+        let p = problem(step);
+        let shape = p.start();
+        let mut g = c.benchmark_group("pair");
+        g.sample_size(10);
+        g.bench_function(format!("evaluate 14 phases at {step} deg"), |b| {
+            b.iter(|| black_box(p.evaluate(black_box(&shape)).expect("evaluates")))
+        });
+        g.finish();
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

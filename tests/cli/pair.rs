@@ -1,0 +1,213 @@
+//! `hvvt optimise --pair` and the lift-reduction profile it designed: the profile meets every
+//! constraint at a finer cam step and phase step than it was optimised on, it is the optimiser's
+//! shape, a perturbation that improves the objective breaks a constraint, the pasted segments
+//! read back, bad input is refused.
+
+use crate::{hvvt, profile};
+use hvvt::spec::Loaded;
+use hvvt_kinematics::pair_optimise::{Flank, PairProblem, PairShape};
+use hvvt_kinematics::RunOptions;
+use std::path::{Path, PathBuf};
+
+/// The shape `hvvt optimise profiles/lift-reduction.toml --pair` found (the knots of the pasted
+/// laws are these fractions; durations as pasted).
+const BEST: PairShape = PairShape {
+    cam_rise: Flank {
+        duration_deg: 94.800886,
+        t1: 0.20001149830648024,
+        t2: 0.22566579353348068,
+    },
+    eccentric_fall: Flank {
+        duration_deg: 89.662783,
+        t1: 0.8028208030886987,
+        t2: 0.8422021673336767,
+    },
+};
+
+/// The lift-reduction profile with `from` replaced by `to`, in `dir`.
+fn lr_variant(dir: &Path, from: &str, to: &str) -> PathBuf {
+    let src = std::fs::read_to_string(profile("lift-reduction.toml")).unwrap();
+    assert!(src.contains(from), "no {from:?}");
+    let p = dir.join("lr.toml");
+    std::fs::write(&p, src.replacen(from, to, 1)).unwrap();
+    p
+}
+
+/// The pair problem of the profile as the search saw it: 0.25° cam step, the spec's phases.
+fn problem() -> PairProblem {
+    let loaded = Loaded::read(&profile("lift-reduction.toml")).unwrap();
+    let design = loaded.synthesize().unwrap();
+    let phases: Vec<f64> = (0..=13).map(|k| 75.0 + 5.0 * k as f64).collect();
+    PairProblem::new(
+        design,
+        loaded.spec.synthesis.step.to_radians(),
+        phases,
+        RunOptions {
+            step: 0.25f64.to_radians(),
+            threshold: 0.3,
+            event: None,
+        },
+        loaded.limits(),
+    )
+}
+
+#[test]
+fn the_profile_is_the_optimisers_shape() {
+    let p = problem();
+    let (cam, ecc) = p.curves(&BEST).unwrap();
+    for i in 0..3600 {
+        let t = (i as f64 * 0.1).to_radians();
+        for (a, b) in [(&cam, &p.base.cam_lift), (&ecc, &p.base.eccentric_lift)] {
+            let (x, y) = (a.eval(t), b.eval(t));
+            assert!((x.v - y.v).abs() < 1e-9, "lift at {t}: {} vs {}", x.v, y.v);
+            assert!((x.d2 - y.d2).abs() < 1e-7, "acceleration at {t}");
+        }
+    }
+}
+
+#[test]
+fn the_profile_meets_every_limit_at_0_1_deg_and_1_deg_phase() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = lr_variant(
+        dir.path(),
+        "phase_step = 5.0",
+        "phase_step = 1.0               # the test's finer sweep",
+    );
+    // hvvt check: every row (accelerations +70 / −26, jerk, zero-lift integrity, radii,
+    // pressure angles, loads) at 0.1° over 66 phases.
+    let out = hvvt(&["check", spec.to_str().unwrap(), "--json"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let rows = doc["rows"].as_array().or(doc["limits"].as_array()).unwrap();
+    let value = |name: &str| {
+        rows.iter()
+            .find(|r| r["name"] == name)
+            .and_then(|r| r["value"].as_f64())
+            .unwrap_or_else(|| panic!("no {name}"))
+    };
+    assert!(value("acc_max") <= 70.0 && value("acc_min") >= -26.0);
+    // The closing accelerations and the 2 mm duration over the same 66 phases.
+    let out = hvvt(&[
+        "compare",
+        spec.to_str().unwrap(),
+        profile("univalve.toml").to_str().unwrap(),
+        "-o",
+        dir.path().join("cmp").to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let points = doc["designs"][0]["points"].as_array().unwrap();
+    assert_eq!(points.len(), 66);
+    let mut floor_members = 0;
+    for p in points {
+        let lift = p["max_lift_mm"].as_f64().unwrap();
+        let acc = p["closing_acc_mm_per_rad2"].as_f64().unwrap();
+        assert!(acc <= 70.0, "{p}");
+        if lift >= 3.0 {
+            floor_members += 1;
+            // Within 10 % of +70 from 3 mm upward.
+            assert!(acc >= 63.0, "{p}");
+        }
+    }
+    assert!(floor_members > 50, "{floor_members}");
+    let d = doc["at_lift"]["duration_degca"][0].as_f64().unwrap();
+    assert!(d <= 105.0, "2 mm duration {d}");
+}
+
+#[test]
+fn a_perturbation_that_improves_the_objective_breaks_a_constraint() {
+    let p = problem();
+    let best = p.evaluate(&BEST).unwrap();
+    assert!(best.feasible(), "{:#?}", best.constraints);
+    let objective = best.objective.unwrap().0;
+    let mut improving = 0;
+    for i in 0..6 {
+        for sign in [-1.0, 1.0] {
+            let mut s = BEST;
+            let step = if i % 3 == 0 { 0.5 } else { 0.01 };
+            let f = match i {
+                0 => &mut s.cam_rise.duration_deg,
+                1 => &mut s.cam_rise.t1,
+                2 => &mut s.cam_rise.t2,
+                3 => &mut s.eccentric_fall.duration_deg,
+                4 => &mut s.eccentric_fall.t1,
+                _ => &mut s.eccentric_fall.t2,
+            };
+            *f += sign * step;
+            let Ok(ev) = p.evaluate(&s) else { continue };
+            if ev.objective.is_some_and(|o| o.0 > objective + 1e-9) {
+                improving += 1;
+                let broken: Vec<&str> = ev
+                    .constraints
+                    .iter()
+                    .filter(|r| !r.pass())
+                    .map(|r| r.name.as_str())
+                    .collect();
+                assert!(
+                    !broken.is_empty(),
+                    "variable {i} {sign:+}: objective {:?} > {objective} and feasible",
+                    ev.objective
+                );
+            }
+        }
+    }
+    // The optimum sits on its constraints: some direction improves the objective.
+    assert!(improving > 0);
+}
+
+#[test]
+fn pair_prints_constraints_and_segments_that_read_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = profile("lift-reduction.toml");
+    let out = hvvt(&[
+        "optimise",
+        spec.to_str().unwrap(),
+        "--pair",
+        "--evaluations",
+        "4",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    assert!(text.contains("4 evaluations"), "{text}");
+    assert!(text.contains("not converged"), "{text}");
+    for key in ["acc_max", "acc_min", "jerk_max", "duration_at_lift", "phase"] {
+        assert!(text.contains(key), "{key}");
+    }
+    // The pasted blocks replace the profile's and synthesise.
+    let cam = &text[text.find("[cam.lift]\n").unwrap() + 11..];
+    let cam = &cam[..cam.find("\n]\n").unwrap() + 3];
+    let ecc = &text[text.find("[eccentric.lift]\n").unwrap() + 17..];
+    let ecc = &ecc[..ecc.find("\n]\n").unwrap() + 3];
+    let mut src = std::fs::read_to_string(&spec).unwrap();
+    for (table, block) in [("cam.lift", cam), ("eccentric.lift", ecc)] {
+        let t = src.find(&format!("[{table}]")).unwrap();
+        let st = t + src[t..].find("segments = [").unwrap();
+        let en = st + src[st..].find("\n]\n").unwrap() + 3;
+        src = format!("{}{}{}", &src[..st], block, &src[en..]);
+    }
+    let p = dir.path().join("pasted.toml");
+    std::fs::write(&p, src).unwrap();
+    let loaded = Loaded::read(&p).unwrap();
+    loaded.synthesize().unwrap();
+}
+
+#[test]
+fn pair_refuses_bad_input() {
+    let spec = profile("lift-reduction.toml");
+    let out = hvvt(&[
+        "optimise",
+        spec.to_str().unwrap(),
+        "--pair",
+        "--evaluations",
+        "0",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--evaluations 0"));
+    let uv = profile("univalve.toml");
+    let out = hvvt(&["optimise", uv.to_str().unwrap(), "--pair"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("univalve.toml:") && err.contains("static"), "{err}");
+}
