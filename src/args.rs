@@ -162,7 +162,7 @@ pub enum Command {
         /// (docs/optimise.md). Ignores --curve, --event and --law.
         #[arg(long)]
         pair: bool,
-        /// With --pair: most candidate evaluations (default 600, at most 5000).
+        /// With --pair: most candidate evaluations (default 1000, at most 5000).
         #[arg(long)]
         evaluations: Option<usize>,
     },

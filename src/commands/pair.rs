@@ -31,7 +31,7 @@ pub const SEARCH_STEP_DEG: f64 = 0.25;
 pub const SEARCH_PHASE_STEP_DEG: f64 = 2.5;
 
 /// Default and largest `--evaluations` (docs/spec.md, "Bounds").
-pub const DEFAULT_EVALUATIONS: usize = 600;
+pub const DEFAULT_EVALUATIONS: usize = 1000;
 /// The largest `--evaluations`: about 10 minutes on one core at the lift-reduction profile.
 pub const MAX_EVALUATIONS: usize = 5000;
 
@@ -350,8 +350,8 @@ fn text_output(
     for (name, ev) in [("start", start), ("best", best)] {
         let f = |x: hvvt_kinematics::pair_optimise::Flank| {
             format!(
-                "{:.6}° (lobes to {:.4}, from {:.4})",
-                x.duration_deg, x.t1, x.t2
+                "{:.6}° (lobes to {:.4}, from {:.4}, taper {:.4})",
+                x.duration_deg, x.t1, x.t2, x.taper
             )
         };
         let _ = writeln!(
@@ -418,7 +418,7 @@ fn json_output(
     elapsed: Duration,
 ) -> String {
     let ev_json = |ev: &PairEvaluation| {
-        let flank = |f: hvvt_kinematics::pair_optimise::Flank| json!({"duration_deg": f.duration_deg, "t1": f.t1, "t2": f.t2});
+        let flank = |f: hvvt_kinematics::pair_optimise::Flank| json!({"duration_deg": f.duration_deg, "t1": f.t1, "t2": f.t2, "taper": f.taper});
         json!({
             "cam_rise": flank(ev.shape.cam_rise),
             "eccentric_fall": flank(ev.shape.eccentric_fall),

@@ -10,8 +10,9 @@
 //! ([`FlankFamily`]): a positive lobe on `(0, t₁)`, zero acceleration on `[t₁, t₂]` (a cruise at
 //! constant velocity, so that the other disk's acceleration is not added to or taken from the
 //! flank's there) and a negative lobe on `(t₂, 1)`, with the lobe levels fixed by the closure
-//! ([`hvvt_synthesis::accel`]). A [`Flank`] is `(β, t₁, t₂)`: duration in degrees of the disk's
-//! own angle and the two fractions. The cam's fall mirrors its rise and the eccentric's rise
+//! ([`hvvt_synthesis::accel`]); the longer (gentle) lobe is tapered linearly from the cruise to
+//! its far end. A [`Flank`] is `(β, t₁, t₂, taper)`: duration in degrees of the disk's own angle,
+//! the two fractions and the taper. The cam's fall mirrors its rise and the eccentric's rise
 //! mirrors its fall ([`hvvt_synthesis::law::Law::reversed`]); each curve keeps its plateau
 //! ([`PairProblem::plateaus_deg`]) and a base dwell fills the revolution.
 //!
@@ -40,7 +41,7 @@
 //!
 //! # Method
 //!
-//! The six variables (β, t₁, t₂ of both flanks) are searched by Nelder–Mead (adaptive
+//! The eight variables (β, t₁, t₂, taper of both flanks) are searched by Nelder–Mead (adaptive
 //! coefficients, Gao & Han 2012) on the exact-penalty function
 //! `−objective + W · Σ violationᵢ / scaleᵢ`, restarted from the best point until a restart gains
 //! less than the tolerance. A candidate that cannot be synthesised or solved is refused with a
@@ -122,28 +123,34 @@ impl Default for FlankFamily {
 
 impl FlankFamily {
     /// The law with the positive lobe on `(0, t1)`, zero on `[t1, t2]`, the negative lobe on
-    /// `(t2, 1)`: controls 1 and −1 at equally spaced knots inside each lobe, 0 at `t1`, `t2` and
-    /// the cruise's knots; the closure sets the two levels.
+    /// `(t2, 1)`: controls ±1 at equally spaced knots inside each lobe, 0 at `t1`, `t2` and the
+    /// cruise's knots; the closure sets the two levels. The longer (gentle) lobe is tapered: its
+    /// controls run linearly from 1 next to the cruise to `taper` at its far end (1: flat).
     ///
     /// # Errors
     ///
-    /// `0 < t1 < t2 < 1` with room for the knots is needed; otherwise, and when the shape does
-    /// not close ([`AccelerationLaw::new`]), [`SynthesisError::InputCurve`].
-    pub fn law(&self, t1: f64, t2: f64) -> Result<AccelerationLaw, SynthesisError> {
+    /// `0 < t1 < t2 < 1` and `taper > 0` are needed; otherwise, and when the shape does not
+    /// close ([`AccelerationLaw::new`]), [`SynthesisError::InputCurve`].
+    pub fn law(&self, t1: f64, t2: f64, taper: f64) -> Result<AccelerationLaw, SynthesisError> {
         let m = self.lobe_intervals.max(2);
         let c = self.cruise_intervals.max(1);
-        if !(t1 > 0.0 && t2 > t1 && t2 < 1.0) {
+        if !(t1 > 0.0 && t2 > t1 && t2 < 1.0 && taper > 0.0) {
             return Err(SynthesisError::InputCurve {
                 curve: "pair flank".into(),
                 segment: None,
-                reason: format!("needs 0 < t1 < t2 < 1, not t1 = {t1}, t2 = {t2}"),
+                reason: format!(
+                    "needs 0 < t1 < t2 < 1 and taper > 0, not t1 = {t1}, t2 = {t2}, taper = {taper}"
+                ),
             });
         }
+        // The gentle lobe's control at step j of m − 2 from the cruise.
+        let negative_gentle = 1.0 - t2 > t1;
+        let ramp = |j: usize| 1.0 + (taper - 1.0) * j as f64 / (m - 2).max(1) as f64;
         let mut knots = Vec::with_capacity(2 * m + c);
         let mut controls = Vec::with_capacity(2 * m + c);
         for k in 1..m {
             knots.push(t1 * k as f64 / m as f64);
-            controls.push(1.0);
+            controls.push(if negative_gentle { 1.0 } else { ramp(m - 1 - k) });
         }
         for k in 0..=c {
             knots.push(t1 + (t2 - t1) * k as f64 / c as f64);
@@ -151,7 +158,7 @@ impl FlankFamily {
         }
         for k in 1..m {
             knots.push(t2 + (1.0 - t2) * k as f64 / m as f64);
-            controls.push(-1.0);
+            controls.push(if negative_gentle { -ramp(k - 1) } else { -1.0 });
         }
         AccelerationLaw::new(&knots, &controls, self.ends)
     }
@@ -166,6 +173,8 @@ pub struct Flank {
     pub t1: f64,
     /// Start of the negative lobe, fraction of the duration.
     pub t2: f64,
+    /// Taper of the gentle lobe ([`FlankFamily::law`]; 1: flat).
+    pub taper: f64,
 }
 
 /// The two shaped flanks: the cam's rise (its fall is the mirror) and the eccentric's fall (its
@@ -181,7 +190,7 @@ pub struct PairShape {
 impl PairShape {
     fn to_vec(self) -> Vec<f64> {
         let (c, e) = (self.cam_rise, self.eccentric_fall);
-        vec![c.duration_deg, c.t1, c.t2, e.duration_deg, e.t1, e.t2]
+        vec![c.duration_deg, c.t1, c.t2, c.taper, e.duration_deg, e.t1, e.t2, e.taper]
     }
 
     fn from_slice(x: &[f64]) -> PairShape {
@@ -190,11 +199,13 @@ impl PairShape {
                 duration_deg: x[0],
                 t1: x[1],
                 t2: x[2],
+                taper: x[3],
             },
             eccentric_fall: Flank {
-                duration_deg: x[3],
-                t1: x[4],
-                t2: x[5],
+                duration_deg: x[4],
+                t1: x[5],
+                t2: x[6],
+                taper: x[7],
             },
         }
     }
@@ -402,13 +413,15 @@ impl PairProblem {
         PairShape {
             cam_rise: Flank {
                 duration_deg: pieces(&self.base.cam_lift, PieceKind::Rise).unwrap_or(60.0),
-                t1: 0.15,
-                t2: 0.45,
+                t1: 0.2,
+                t2: 0.25,
+                taper: 1.0,
             },
             eccentric_fall: Flank {
                 duration_deg: pieces(&self.base.eccentric_lift, PieceKind::Fall).unwrap_or(60.0),
-                t1: 0.55,
-                t2: 0.85,
+                t1: 0.75,
+                t2: 0.8,
+                taper: 1.0,
             },
         }
     }
@@ -427,7 +440,7 @@ impl PairProblem {
                      plateau: f64,
                      fall_shaped: bool|
          -> Result<LiftCurve, SynthesisError> {
-            let law = Law::acceleration(self.family.law(flank.t1, flank.t2)?);
+            let law = Law::acceleration(self.family.law(flank.t1, flank.t2, flank.taper)?);
             let (rise, fall) = if fall_shaped {
                 (law.reversed(), law)
             } else {
@@ -670,7 +683,7 @@ impl PairProblem {
             value
         };
         // Each variable's scale for the simplex: degrees for durations, the fraction itself.
-        let scales = [20.0, 0.5, 0.5, 20.0, 0.5, 0.5];
+        let scales = [20.0, 0.5, 0.5, 1.0, 20.0, 0.5, 0.5, 1.0];
         let mut x = start.to_vec();
         let mut fx = f64::INFINITY;
         let mut quiet = 0usize;
@@ -907,7 +920,7 @@ mod tests {
     #[test]
     fn flank_family_has_a_lobe_a_cruise_and_a_lobe_and_closes() {
         let fam = FlankFamily::default();
-        let law = fam.law(0.2, 0.3).unwrap();
+        let law = fam.law(0.2, 0.3, 1.0).unwrap();
         let e1 = law.eval(1.0);
         assert!((e1.v - 1.0).abs() < 1e-12 && e1.d1.abs() < 1e-12);
         let knots = law.knots();
@@ -923,10 +936,15 @@ mod tests {
         }
         assert_eq!(knots.len(), 2 * (fam.lobe_intervals - 1) + fam.cruise_intervals + 1);
         // A shorter positive lobe must be stronger to give the same velocity (closure).
-        let short = fam.law(0.15, 0.3).unwrap().coefficients().ca_max;
+        let short = fam.law(0.15, 0.3, 1.0).unwrap().coefficients().ca_max;
         assert!(short > law.coefficients().ca_max);
-        assert!(fam.law(0.5, 0.4).is_err() && fam.law(0.0, 0.4).is_err());
-        assert!(fam.law(0.2, 1.0).is_err());
+        assert!(fam.law(0.5, 0.4, 1.0).is_err() && fam.law(0.0, 0.4, 1.0).is_err());
+        assert!(fam.law(0.2, 1.0, 1.0).is_err() && fam.law(0.2, 0.3, 0.0).is_err());
+        // The taper runs the gentle (negative, longer) lobe from −1 at the cruise to −taper.
+        let t = fam.law(0.2, 0.3, 0.5).unwrap();
+        let c = t.controls();
+        assert_eq!(c[c.len() - 3..], [-1.0, -0.75, -0.5]);
+        assert_eq!(c[..3], [1.0, 1.0, 1.0]);
     }
 
     fn run_of(lift: Vec<f64>, jerk: Vec<f64>) -> Run {
