@@ -168,17 +168,12 @@ fn search_phases(spec: &[f64]) -> Vec<f64> {
     let (Some(&a), Some(&b)) = (spec.first(), spec.last()) else {
         return spec.to_vec();
     };
-    let coarsest = spec
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(0.0f64, f64::max);
+    let coarsest = spec.windows(2).map(|w| w[1] - w[0]).fold(0.0f64, f64::max);
     if coarsest <= SEARCH_PHASE_STEP_DEG {
         return spec.to_vec();
     }
     let n = ((b - a) / SEARCH_PHASE_STEP_DEG).ceil() as usize;
-    (0..=n)
-        .map(|k| a + (b - a) * k as f64 / n as f64)
-        .collect()
+    (0..=n).map(|k| a + (b - a) * k as f64 / n as f64).collect()
 }
 
 /// One pasted segment: kind, law, duration in micro-degrees, valve acceleration shape and knots.

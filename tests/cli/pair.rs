@@ -178,7 +178,13 @@ fn pair_prints_constraints_and_segments_that_read_back() {
     assert_eq!(out.status.code(), Some(0), "{text}");
     assert!(text.contains("4 evaluations"), "{text}");
     assert!(text.contains("not converged"), "{text}");
-    for key in ["acc_max", "acc_min", "jerk_max", "duration_at_lift", "phase"] {
+    for key in [
+        "acc_max",
+        "acc_min",
+        "jerk_max",
+        "duration_at_lift",
+        "phase",
+    ] {
         assert!(text.contains(key), "{key}");
     }
     // The pasted blocks replace the profile's and synthesise.
@@ -215,5 +221,8 @@ fn pair_refuses_bad_input() {
     let out = hvvt(&["optimise", uv.to_str().unwrap(), "--pair"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("univalve.toml:") && err.contains("static"), "{err}");
+    assert!(
+        err.contains("univalve.toml:") && err.contains("static"),
+        "{err}"
+    );
 }

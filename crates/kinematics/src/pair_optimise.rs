@@ -150,7 +150,11 @@ impl FlankFamily {
         let mut controls = Vec::with_capacity(2 * m + c);
         for k in 1..m {
             knots.push(t1 * k as f64 / m as f64);
-            controls.push(if negative_gentle { 1.0 } else { ramp(m - 1 - k) });
+            controls.push(if negative_gentle {
+                1.0
+            } else {
+                ramp(m - 1 - k)
+            });
         }
         for k in 0..=c {
             knots.push(t1 + (t2 - t1) * k as f64 / c as f64);
@@ -190,7 +194,16 @@ pub struct PairShape {
 impl PairShape {
     fn to_vec(self) -> Vec<f64> {
         let (c, e) = (self.cam_rise, self.eccentric_fall);
-        vec![c.duration_deg, c.t1, c.t2, c.taper, e.duration_deg, e.t1, e.t2, e.taper]
+        vec![
+            c.duration_deg,
+            c.t1,
+            c.t2,
+            c.taper,
+            e.duration_deg,
+            e.t1,
+            e.t2,
+            e.taper,
+        ]
     }
 
     fn from_slice(x: &[f64]) -> PairShape {
@@ -406,7 +419,7 @@ impl PairProblem {
             let p = if kind == PieceKind::Rise {
                 it.next()
             } else {
-                it.last()
+                it.next_back()
             };
             p.map(|p| p.duration_rad().to_degrees())
         };
@@ -783,9 +796,9 @@ pub fn off_seat_jerk(runs: &[Run]) -> (f64, String) {
                 near[(i + SEAT_SAMPLES + 1) % n] = true;
             }
         }
-        for i in 0..n {
+        for (i, &skip) in near.iter().enumerate() {
             let j = r.jerk[i].abs();
-            if !near[i] && (j > best || j.is_nan()) {
+            if !skip && (j > best || j.is_nan()) {
                 best = j;
                 at = format!(
                     "cam angle {:.1}°, phase {:.1}°",
@@ -934,7 +947,10 @@ mod tests {
                 assert_eq!(*a, 0.0, "{k}");
             }
         }
-        assert_eq!(knots.len(), 2 * (fam.lobe_intervals - 1) + fam.cruise_intervals + 1);
+        assert_eq!(
+            knots.len(),
+            2 * (fam.lobe_intervals - 1) + fam.cruise_intervals + 1
+        );
         // A shorter positive lobe must be stronger to give the same velocity (closure).
         let short = fam.law(0.15, 0.3, 1.0).unwrap().coefficients().ca_max;
         assert!(short > law.coefficients().ca_max);
@@ -1002,7 +1018,11 @@ mod tests {
         let r = nelder_mead(&mut f, &[0.0, 0.0], &[0.5, 0.5], 1e-12);
         assert!(r.converged);
         assert!(r.f < 1e-10, "{}", r.f);
-        assert!((r.x[0] - 1.0).abs() < 1e-4 && (r.x[1] + 2.0).abs() < 1e-4, "{:?}", r.x);
+        assert!(
+            (r.x[0] - 1.0).abs() < 1e-4 && (r.x[1] + 2.0).abs() < 1e-4,
+            "{:?}",
+            r.x
+        );
         assert!(calls < 2000);
     }
 }
