@@ -85,6 +85,10 @@ pub const SEAT_SAMPLES: usize = 3;
 /// `acc_max` at the seat (module docs).
 pub const SEAT_OVERSHOOT: f64 = 2.0 / 45.0;
 
+/// The duration a family that never reaches the partial lift is counted with, degCA: a whole
+/// cycle.
+pub const UNREACHED_DURATION: f64 = 720.0;
+
 /// Weight of a relative constraint violation against the objective (mm/rad² per unit).
 const PENALTY_WEIGHT: f64 = 1000.0;
 
@@ -616,14 +620,18 @@ impl PairProblem {
                 "opening duration at {} mm partial lift (interpolated between phases)",
                 ob.duration_lift
             ),
-            // A family that does not reach the partial lift fails the row.
-            value: Some(duration.unwrap_or(f64::NAN)),
+            // A family that does not reach the partial lift fails the row: it counts as a whole
+            // cycle (finite, so that it prints and penalises like any other violation).
+            value: Some(duration.unwrap_or(UNREACHED_DURATION)),
             limit: ob.duration_max,
             bound: Bound::Max,
             unit: "degCA",
             at: match duration {
                 Some(_) => format!("{} mm partial lift", ob.duration_lift),
-                None => format!("the family does not reach {} mm", ob.duration_lift),
+                None => format!(
+                    "the family does not reach {} mm (counted as {UNREACHED_DURATION} degCA)",
+                    ob.duration_lift
+                ),
             },
         });
         Ok(PairEvaluation {
