@@ -3,7 +3,7 @@
 use crate::args::{Args, Command};
 use crate::commands::{
     check, compare, compare_measured, demo, dynamics, export, inspect, lift_table, loads, optimise,
-    report, simulate, synth, windows,
+    pair, report, simulate, synth, windows,
 };
 use crate::error::AppError;
 use clap::Parser;
@@ -100,10 +100,18 @@ pub fn run() -> Result<ExitCode, AppError> {
         } => compare::run(&a, &b, &output, json, at_lift),
         Command::Optimise {
             spec,
+            json,
+            pair: true,
+            evaluations,
+            ..
+        } => pair::run(&spec, evaluations, json),
+        Command::Optimise {
+            spec,
             curve,
             event,
             law,
             json,
+            ..
         } => optimise::run(
             &spec,
             &optimise::Flags {

@@ -13,6 +13,7 @@ pub mod inspect;
 pub mod lift_table;
 pub mod loads;
 pub mod optimise;
+pub mod pair;
 pub mod report;
 pub mod simulate;
 pub mod synth;

@@ -324,6 +324,7 @@ fn command_lines(rng: &mut Rng) -> Vec<Vec<String>> {
         v(&["dynamics", "m.toml", "-o", "out", "--rpm", "2000"]),
         v(&["report", "m.toml", "-o", "out/report.html"]),
         v(&["optimise", "m.toml", "--law", "4-5-6-7"]),
+        v(&["optimise", "m.toml", "--pair", "--evaluations", "1"]),
         v(&["compare", "m.toml", "m.toml", "-o", "out"]),
         v(&[
             "lift-table",

@@ -20,6 +20,7 @@ pub mod lift_table;
 pub mod limits;
 pub mod loads;
 pub mod measured;
+pub mod pair_optimise;
 mod run;
 pub mod timing;
 pub mod windows;
