@@ -621,7 +621,7 @@ fn loads_section(
 
 /// The dynamics section (docs/dynamics.md): dynamic over kinematic lift at the middle phase
 /// and up to four speeds of the range, and the lift loss and seating velocity against speed at
-/// every phase.
+/// up to five phases spread over the range.
 fn dynamics_section(
     ev: &Evaluation,
     fam: &hvvt_kinematics::dynamics::DynamicsFamily,
@@ -634,7 +634,7 @@ fn dynamics_section(
     };
     let swept = ev.swept();
     blocks.push(Block::Paragraph(format!(
-        "The lumped-mass valve train (docs/dynamics.md) driven by the kinematic lift, one periodic revolution per speed: the valve's lift against the kinematic one at {} {angle}°, and over the speed range the lift loss at maximum (kinematic minus dynamic) and the speed at which the valve meets its seat. The limits are those of the check table.",
+        "The lumped-mass valve train (docs/dynamics.md) driven by the kinematic lift, one periodic revolution per speed: the valve's lift against the kinematic one at {} {angle}°, and over the speed range, at up to five phases spread over the range, the lift loss at maximum (kinematic minus dynamic) and the speed at which the valve meets its seat. The limits are those of the check table, which covers every phase.",
         swept.noun()
     )));
     let mut lift = Chart::new(
@@ -681,7 +681,17 @@ fn dynamics_section(
         "cam speed [rpm]",
         "seating velocity [m/s]",
     );
-    for (p, runs) in fam.phases_deg.iter().zip(&fam.runs) {
+    // Five phases at most, spread over the range with both ends: sixteen marker colours are
+    // not readable, and the check table covers every phase.
+    let np = fam.runs.len();
+    let mp = np.min(5);
+    let mut shown: Vec<usize> = if mp > 1 {
+        (0..mp).map(|k| k * (np - 1) / (mp - 1)).collect()
+    } else {
+        vec![0]
+    };
+    shown.dedup();
+    for (p, runs) in shown.iter().map(|&i| (&fam.phases_deg[i], &fam.runs[i])) {
         let name = format!("{} {p}°", swept.noun());
         loss.series.push(Series::markers(
             name.clone(),
