@@ -1,6 +1,6 @@
 //! Speed of the forward contact solve and of a whole phase sweep, on the reference design.
 //!
-//! `cargo bench --bench contact`. Figures go in the closing notes, never in tests.
+//! `cargo bench --features bench --bench contact`. Figures go in the closing notes, never in tests.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use hvvt::spec::Loaded;

@@ -2,7 +2,7 @@
 //! default [dynamics] parameters: one revolution of the model at 0.1° (3600 RK4 steps), one
 //! periodic run with its accuracy check, and the 16 phases × 10 speeds map on two threads.
 //!
-//! `cargo bench --bench dynamics`. Figures go in the closing notes, never in tests.
+//! `cargo bench --features bench --bench dynamics`. Figures go in the closing notes, never in tests.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use hvvt::spec::Loaded;

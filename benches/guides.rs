@@ -2,7 +2,7 @@
 //! HVVT and UniValve), G = P2 (the HVVT and the UpValve-type profiles) and the separate gate
 //! roller (the VALVETRONIC-type profile, 3 × 3 Newton system).
 //!
-//! `cargo bench --bench guides`. Figures go in the closing notes, never in tests.
+//! `cargo bench --features bench --bench guides`. Figures go in the closing notes, never in tests.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use hvvt::spec::Loaded;

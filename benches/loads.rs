@@ -3,7 +3,7 @@
 //! 10 speeds at 0.1° (one kinematic and one force solve per position; the speeds come from the
 //! ω² split).
 //!
-//! `cargo bench --bench loads`. Figures go in the closing notes, never in tests.
+//! `cargo bench --features bench --bench loads`. Figures go in the closing notes, never in tests.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use hvvt::spec::Loaded;

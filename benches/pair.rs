@@ -3,7 +3,7 @@
 //! search's grid) simulated (run and pressure-angle sweep) at the search's 0.25° and at the
 //! spec's 0.1°, every constraint taken.
 //!
-//! `cargo bench --bench pair`. Figures go in the closing notes, never in tests.
+//! `cargo bench --features bench --bench pair`. Figures go in the closing notes, never in tests.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hvvt::spec::Loaded;

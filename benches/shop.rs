@@ -5,7 +5,7 @@
 //! about the guide point, rebuilding the rocker-roller pitch curve, and one revolution of the
 //! mechanism with the lever as made against the nominal one.
 //!
-//! `cargo bench --bench shop`. Figures go in the closing notes, never in tests.
+//! `cargo bench --features bench --bench shop`. Figures go in the closing notes, never in tests.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hvvt::spec::Loaded;

@@ -33,7 +33,7 @@ const SKIPPED: &[(&str, &str)] = &[
         "the test suite itself (this test is part of it)",
     ),
     (
-        "cargo bench --bench contact",
+        "cargo bench --features bench --bench contact",
         "a benchmark: minutes of measurement, no output to compare",
     ),
     (
