@@ -63,46 +63,84 @@ fn renderer(dir: &Path) -> Result<String, AppError> {
 }
 
 /// Renders each figure's SVG to PNG with headless Chromium in a private temporary directory;
-/// returns the PNG files' names and bytes.
+/// returns the PNG files' names and bytes, in the figures' order.
+///
+/// One Chromium start per figure is most of a report's time (about 1.5 s each), so the figures
+/// are rendered by one worker per core, each with its own browser profile (two browsers cannot
+/// share one). The first failure in figure order is the error; nothing is written either way.
 fn render_pngs(chromium: &str, figures: &[Figure]) -> Result<Vec<(String, Vec<u8>)>, AppError> {
     let work = tempfile::tempdir().map_err(|e| AppError(format!("temporary directory: {e}")))?;
-    let profile = work.path().join("profile");
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 4)
+        .min(figures.len().max(1));
+    let chunk = figures.len().div_ceil(workers).max(1);
+    let results: Vec<Result<Vec<(String, Vec<u8>)>, AppError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = figures
+            .chunks(chunk)
+            .enumerate()
+            .map(|(k, part)| {
+                let dir = work.path();
+                scope.spawn(move || {
+                    let profile = dir.join(format!("profile-{k}"));
+                    part.iter()
+                        .map(|f| render_png(chromium, dir, &profile, f))
+                        .collect::<Result<Vec<_>, _>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(AppError("--png: a render worker panicked".into())))
+            })
+            .collect()
+    });
     let mut pngs = Vec::with_capacity(figures.len());
-    for f in figures {
-        let svg = work.path().join(format!("{}.svg", f.name));
-        let png = work.path().join(format!("{}.png", f.name));
-        std::fs::write(&svg, &f.svg).map_err(|e| AppError(format!("{}: {e}", svg.display())))?;
-        let status = Command::new(chromium)
-            .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--hide-scrollbars",
-                "--no-first-run",
-                "--disable-background-networking",
-            ])
-            .arg(format!("--user-data-dir={}", profile.display()))
-            .arg(format!("--window-size={},{}", f.width, f.height))
-            .arg(format!("--screenshot={}", png.display()))
-            .arg(format!("file://{}", svg.display()))
-            .output()
-            .map_err(|e| AppError(format!("{chromium}: {e}")))?;
-        let data = std::fs::read(&png)
-            .ok()
-            .filter(|d| d.starts_with(b"\x89PNG"));
-        match data {
-            Some(d) if status.status.success() => pngs.push((format!("{}.png", f.name), d)),
-            _ => {
-                return Err(AppError(format!(
-                    "--png: {chromium} could not render figure {}: {} (nothing was written)",
-                    f.name,
-                    String::from_utf8_lossy(&status.stderr)
-                        .lines()
-                        .last()
-                        .unwrap_or("")
-                )))
-            }
-        }
+    for part in results {
+        pngs.extend(part?);
     }
     Ok(pngs)
+}
+
+/// Renders one figure (see [`render_pngs`]).
+fn render_png(
+    chromium: &str,
+    dir: &Path,
+    profile: &Path,
+    f: &Figure,
+) -> Result<(String, Vec<u8>), AppError> {
+    let svg = dir.join(format!("{}.svg", f.name));
+    let png = dir.join(format!("{}.png", f.name));
+    std::fs::write(&svg, &f.svg).map_err(|e| AppError(format!("{}: {e}", svg.display())))?;
+    let status = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--hide-scrollbars",
+            "--no-first-run",
+            "--disable-background-networking",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--window-size={},{}", f.width, f.height))
+        .arg(format!("--screenshot={}", png.display()))
+        .arg(format!("file://{}", svg.display()))
+        .output()
+        .map_err(|e| AppError(format!("{chromium}: {e}")))?;
+    let data = std::fs::read(&png)
+        .ok()
+        .filter(|d| d.starts_with(b"\x89PNG"));
+    match data {
+        Some(d) if status.status.success() => Ok((format!("{}.png", f.name), d)),
+        _ => Err(AppError(format!(
+            "--png: {chromium} could not render figure {}: {} (nothing was written)",
+            f.name,
+            String::from_utf8_lossy(&status.stderr)
+                .lines()
+                .last()
+                .unwrap_or("")
+        ))),
+    }
 }

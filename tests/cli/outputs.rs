@@ -123,7 +123,16 @@ fn demo_writes_all_or_nothing() {
 fn report_png_renders_into_the_set_and_writes_all_or_nothing() {
     let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
     if !Path::new(&chromium).is_file() {
-        eprintln!("skipped: no {chromium}");
+        // A check that cannot run fails in CI; elsewhere it says so on the raw stderr.
+        assert!(
+            std::env::var_os("HVVT_REQUIRE_BROWSER").is_none() && std::env::var_os("CI").is_none(),
+            "CI (or HVVT_REQUIRE_BROWSER) is set but {chromium} is missing"
+        );
+        use std::io::Write as _;
+        let _ = writeln!(
+            std::io::stderr(),
+            "note: report --png check skipped: {chromium} not found (apt-get install chromium)"
+        );
         return;
     }
     let d = tempfile::tempdir().unwrap();
