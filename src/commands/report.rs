@@ -68,14 +68,14 @@ fn renderer(dir: &Path) -> Result<String, AppError> {
 /// One Chromium start per figure is most of a report's time (about 1.5 s each), so the figures
 /// are rendered by one worker per core, each with its own browser profile (two browsers cannot
 /// share one). The first failure in figure order is the error; nothing is written either way.
-fn render_pngs(chromium: &str, figures: &[Figure]) -> Result<Vec<(String, Vec<u8>)>, AppError> {
+fn render_pngs(chromium: &str, figures: &[Figure]) -> Result<Vec<Png>, AppError> {
     let work = tempfile::tempdir().map_err(|e| AppError(format!("temporary directory: {e}")))?;
     let workers = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .clamp(1, 4)
         .min(figures.len().max(1));
     let chunk = figures.len().div_ceil(workers).max(1);
-    let results: Vec<Result<Vec<(String, Vec<u8>)>, AppError>> = std::thread::scope(|scope| {
+    let results: Vec<Result<Vec<Png>, AppError>> = std::thread::scope(|scope| {
         let handles: Vec<_> = figures
             .chunks(chunk)
             .enumerate()
@@ -104,13 +104,11 @@ fn render_pngs(chromium: &str, figures: &[Figure]) -> Result<Vec<(String, Vec<u8
     Ok(pngs)
 }
 
+/// A rendered figure: its PNG file name and bytes.
+type Png = (String, Vec<u8>);
+
 /// Renders one figure (see [`render_pngs`]).
-fn render_png(
-    chromium: &str,
-    dir: &Path,
-    profile: &Path,
-    f: &Figure,
-) -> Result<(String, Vec<u8>), AppError> {
+fn render_png(chromium: &str, dir: &Path, profile: &Path, f: &Figure) -> Result<Png, AppError> {
     let svg = dir.join(format!("{}.svg", f.name));
     let png = dir.join(format!("{}.png", f.name));
     std::fs::write(&svg, &f.svg).map_err(|e| AppError(format!("{}: {e}", svg.display())))?;
