@@ -132,9 +132,6 @@ pub fn run(spec: &Path, evaluations: Option<usize>, json: bool) -> Result<ExitCo
         .map_err(|e| kin_error(loaded, e))?;
     // The reported result: the best shape, rounded as pasted, at the spec's own step.
     problem.options = final_options;
-    // On its own grid the result is held to acc_max itself: the allowance made the search's
-    // grid stand for every grid (docs/optimise.md).
-    problem.seat_allowance = 0.0;
     let best_shape = rounded(found.best.shape);
     let best = problem
         .evaluate(&best_shape)

@@ -144,7 +144,6 @@ fn the_profile_meets_the_acceleration_limits_at_0_1_deg_phase_where_the_seat_mov
     let mut p = problem();
     p.phases_deg = (0..=200).map(|k| 120.0 + 0.1 * k as f64).collect();
     p.options.step = 0.1f64.to_radians();
-    p.seat_allowance = 0.0;
     let ev = p.evaluate(&BEST).unwrap();
     let row = |name: &str| ev.constraints.iter().find(|r| r.name == name).unwrap();
     for name in ["acc_max", "acc_min", "jerk_max", "unwanted_lift"] {

@@ -104,6 +104,8 @@ pub fn event_json(
         "acc_min_mm_per_rad2": e.acc_min,
         "jerk_max_mm_per_rad3": e.jerk_max,
         "lifted_cam_deg": [e.lifted_deg.0, e.lifted_deg.1],
+        "seat_acc_open_mm_per_rad2": e.seat_acc_open,
+        "seat_acc_close_mm_per_rad2": e.seat_acc_close,
     });
     if let Some(t) = timing {
         let crank = if lift.is_empty() {

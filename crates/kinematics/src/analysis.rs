@@ -24,6 +24,7 @@
 mod clearance;
 pub use clearance::{clearance, Body, Clearance, Disk};
 
+use crate::events::SEATED_LIFT;
 use crate::{Eccentric, Hint, KinematicsError, Mechanism, Run, State};
 use hvvt_geometry::{GeometryError, ParamCurve, Point, PolarCurve, Vec2};
 use hvvt_synthesis::{DiskProfile, Guided, Layout, WorkingCurve};
@@ -367,8 +368,10 @@ pub fn sweep(mech: &Mechanism, phase: f64, step: f64) -> Result<Sweep, Kinematic
 
 /// The closing acceleration of a run: the largest acceleration from the maximum lift on until
 /// the valve is closed again (the seating deceleration of the closing flank, the quantity of
-/// the paper's Figure 13), mm/rad², with its cam angle in radians. `None` when the valve does
-/// not open.
+/// the paper's Figure 13), mm/rad², with its cam angle in radians. The samples of the lifted
+/// branch count and so does the branch's acceleration extrapolated to the seat
+/// ([`crate::seat_acceleration`], at the last lifted sample's angle): the step the valve lands
+/// with, which no sample needs to fall on. `None` when the valve does not open.
 pub fn closing_acceleration(run: &Run) -> Option<(f64, f64)> {
     let n = run.lift.len();
     let (mut i_max, mut v_max) = (0, f64::NEG_INFINITY);
@@ -377,19 +380,22 @@ pub fn closing_acceleration(run: &Run) -> Option<(f64, f64)> {
             (i_max, v_max) = (i, v);
         }
     }
-    if !(v_max > 1e-9) {
+    if !(v_max > SEATED_LIFT) {
         return None;
     }
     let mut best: Option<(f64, f64)> = None;
-    let mut closed_for = 0;
     for k in 0..n {
         let i = (i_max + k) % n;
-        if run.lift[i] <= 1e-9 {
-            closed_for += 1;
-            // The acceleration stencil reaches two samples past the seat.
-            if closed_for > 2 {
-                break;
+        if run.lift[i] <= SEATED_LIFT {
+            // Seated: the branch's own samples before the seat, nearest first.
+            let points: Vec<f64> = (1..=k.min(6)).map(|j| run.lift[(i + n - j) % n]).collect();
+            if points.len() >= 3 {
+                let a = crate::seat_acceleration(&points, TAU / n as f64);
+                if best.is_none_or(|b| a > b.0) {
+                    best = Some((a, run.cam_angle[(i + n - 1) % n]));
+                }
             }
+            break;
         }
         let a = run.acceleration[i];
         if best.is_none_or(|b| a > b.0) {

@@ -38,6 +38,16 @@ pub struct Event {
     pub jerk_max: f64,
     /// Cam angles (degrees) of the first and last samples of that lifted interval.
     pub lifted_deg: (f64, f64),
+    /// The acceleration step at lift-off, mm/rad²: the lifted branch's acceleration
+    /// extrapolated to the seat before the event ([`seat_acceleration`]). The valve leaves the
+    /// zero-lift arc there, so its acceleration steps from 0 to this value. `None` when the
+    /// lifted interval does not start on the zero-lift arc (a neighbouring event without a
+    /// seat between) or has fewer than 3 samples.
+    pub seat_acc_open: Option<f64>,
+    /// The acceleration step at seating, mm/rad²: the lifted branch's acceleration
+    /// extrapolated to the seat after the event (the closing acceleration the valve lands
+    /// with); `None` as for [`Event::seat_acc_open`].
+    pub seat_acc_close: Option<f64>,
     /// False when the lift never falls to the threshold over the revolution (one event, no
     /// opening or closing).
     pub closes: bool,
@@ -86,6 +96,8 @@ pub fn find_events(lift: &[f64], acc: &[f64], jerk: &[f64], threshold: f64) -> V
             acc_min: ext.1,
             jerk_max: ext.2,
             lifted_deg: (0.0, 360.0 - h_deg),
+            seat_acc_open: None,
+            seat_acc_close: None,
             closes: false,
         }];
     };
@@ -138,6 +150,16 @@ pub fn find_events(lift: &[f64], acc: &[f64], jerk: &[f64], threshold: f64) -> V
         }
         let (i_max, max_lift) = argmax((first..=last).map(|i| lift[i % n]));
         let ext = extremes_periodic(acc, jerk, lo, hi);
+        let h = std::f64::consts::TAU / n as f64;
+        let points = (hi - lo + 1).min(6);
+        let seat_acc_open = (lift[(lo - 1) % n] <= SEATED_LIFT && points >= 3).then(|| {
+            let v: Vec<f64> = (0..points).map(|k| lift[(lo + k) % n]).collect();
+            seat_acceleration(&v, h)
+        });
+        let seat_acc_close = (lift[(hi + 1) % n] <= SEATED_LIFT && points >= 3).then(|| {
+            let v: Vec<f64> = (0..points).map(|k| lift[(hi - k) % n]).collect();
+            seat_acceleration(&v, h)
+        });
         events.push(Event {
             opening_deg: opening.rem_euclid(360.0),
             closing_deg: closing.rem_euclid(360.0),
@@ -148,6 +170,8 @@ pub fn find_events(lift: &[f64], acc: &[f64], jerk: &[f64], threshold: f64) -> V
             acc_min: ext.1,
             jerk_max: ext.2,
             lifted_deg: ((lo % n) as f64 * h_deg, (hi % n) as f64 * h_deg),
+            seat_acc_open,
+            seat_acc_close,
             closes: true,
         });
     }
@@ -228,6 +252,56 @@ pub fn event_crossings(lift: &[f64], e: &Event, at: f64) -> Option<(f64, f64)> {
     }
     let cross = |i: usize| (i as f64 + (at - v(i)) / (v(i + 1) - v(i))) * h;
     Some((cross(a - 1).rem_euclid(360.0), cross(b).rem_euclid(360.0)))
+}
+
+/// The acceleration of a lifted branch at its seat, mm/rad², from the branch's samples
+/// `v[k]` at `k` steps of `h` radians from the seat side (`v[0]` the lifted sample next to the
+/// zero-lift arc; up to 6 used): the interpolating polynomial through them, its second
+/// derivative at the seat. The seat is where the roller meets the arc tangentially, so where
+/// the polynomial's slope vanishes between the arc sample (−1 step) and `v[0]`; where the slope
+/// has no sign change there (an acceleration that is itself 0 at the seat, a seating ramp),
+/// where the polynomial is nearest to zero lift on that interval (65 points).
+///
+/// # Tolerance
+///
+/// The polynomial through k samples of a smooth branch matches its second derivative within
+/// O(h^(k−2)) over the span including one step of extrapolation; the seat's location error
+/// adds |v‴|·δ for a location error δ (≤ h/128 when the slope has no sign change). The tests
+/// check both against a closed form.
+pub fn seat_acceleration(v: &[f64], h: f64) -> f64 {
+    let k = v.len().min(6);
+    let x: Vec<f64> = (0..k).map(|j| j as f64).collect();
+    let eval = |z: f64, order: usize| {
+        crate::run::fd_weights(z, &x, order)
+            .iter()
+            .zip(v)
+            .map(|(w, vj)| w * vj)
+            .sum::<f64>()
+    };
+    let (mut a, mut b) = (-1.0, 0.0);
+    let (fa, fb) = (eval(a, 1), eval(b, 1));
+    let seat = if fa.signum() != fb.signum() && fa != 0.0 && fb != 0.0 {
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            let fm = eval(m, 1);
+            if fm == 0.0 {
+                (a, b) = (m, m);
+                break;
+            }
+            if fm.signum() == fa.signum() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        0.5 * (a + b)
+    } else {
+        (0..=64)
+            .map(|j| -1.0 + j as f64 / 64.0)
+            .min_by(|p, q| eval(*p, 0).abs().total_cmp(&eval(*q, 0).abs()))
+            .unwrap_or(0.0)
+    };
+    eval(seat, 2) / (h * h)
 }
 
 /// Index and value of the largest element.

@@ -26,10 +26,10 @@ pub mod timing;
 pub mod windows;
 
 pub use error::KinematicsError;
-pub use events::{find_events, from_main, Event};
+pub use events::{find_events, from_main, seat_acceleration, Event};
 pub use family::{simulate_family, Comparison, Family, FamilyPoint, Swept};
 pub use limits::{Bound, DynamicsLimits, Evaluation, LimitRow, Limits, LoadLimits, Outlines};
-pub use run::{Run, RunOptions, Summary};
+pub use run::{branch_derivatives, stencil_error_factor, Run, RunOptions, Summary};
 pub use timing::{EngineTiming, Side, Stroke};
 pub use windows::{phase_windows, EventWindow, MainWindow, PhaseWindows, WindowOptions};
 

@@ -28,19 +28,14 @@
 //! search maximises a smooth minimum of those members ([`Objective::softness`]); the result is
 //! the best feasible candidate ([`PairOptimum::best`]).
 //!
-//! The jerk row is taken **off the seat**: where the valve lands on (or leaves) the zero-lift arc
-//! while both disks move, the acceleration steps from the closing (opening) acceleration to 0.
-//! That step is the strategy's (the paper's Figure 13 quantity is its height) and is bounded by
-//! `acc_max` / `acc_min`; its jerk on a sampled run is the step over the stencil, so it grows
-//! without bound as the step shrinks and cannot be a design limit. [`SEAT_SAMPLES`] samples on
-//! each side of every change between zero and positive lift are left out of the jerk row; the
-//! seating step's height is reported as the closing acceleration.
-//!
-//! The `acc_max` row is held to `acc_max / (1 + 2/45)` ([`SEAT_OVERSHOOT`]): the 5-point
-//! stencil of [`Run::simulate`] overshoots an acceleration step by up to 2/45 of its height at
-//! the sample next to it, depending on where the seat falls between samples. A design whose
-//! sampled closing acceleration stays below the reduced limit meets `acc_max` at every cam step
-//! and phase, not only on the grid it was optimised on.
+//! Both derivative rows are taken on [`Run::simulate`]'s branch derivatives: where the valve
+//! lands on (or leaves) the zero-lift arc while both disks move, its acceleration steps from the
+//! closing (opening) acceleration to 0. That step is the strategy's (the paper's Figure 13
+//! quantity is its height); no stencil differences across it, so the jerk row is the jerk of
+//! the motion on either side and the step shows as the lifted branch's acceleration at the seat
+//! ([`crate::Event::seat_acc_close`], [`crate::Event::seat_acc_open`]). Those extrapolated seat
+//! values join the `acc_max` / `acc_min` rows: the step lies between samples, and a finer grid
+//! would put a sample nearer to it.
 //!
 //! # Method
 //!
@@ -76,17 +71,6 @@ use hvvt_synthesis::law::Law;
 use hvvt_synthesis::lift::{LiftCurve, PieceKind, Segment};
 use hvvt_synthesis::{synthesize_cam, synthesize_eccentric, Design, SynthesisError};
 use std::time::{Duration, Instant};
-
-/// Samples on each side of a change between zero and positive lift left out of the jerk row
-/// (the jerk stencil reaches two samples; one more for the acceleration stencil's reach).
-pub const SEAT_SAMPLES: usize = 3;
-
-/// The largest overshoot of the run's 5-point acceleration stencil where the acceleration
-/// steps (a seat), as a fraction of the step: 2/45, at the sample next to the step, depending on
-/// where the step falls between samples. The `acc_max` row of a pair evaluation is held to
-/// `acc_max / (1 + SEAT_OVERSHOOT)` so that a run at any cam step or phase still meets
-/// `acc_max` at the seat (module docs).
-pub const SEAT_OVERSHOOT: f64 = 2.0 / 45.0;
 
 /// The duration a family that never reaches the partial lift is counted with, degCA: a whole
 /// cycle.
@@ -396,14 +380,11 @@ pub struct PairProblem {
     pub phases_deg: Vec<f64>,
     /// Cam step and duration threshold of the runs (the event window is the candidate's).
     pub options: RunOptions,
-    /// The limits (jerk off the seat, module docs; clearance is not checked).
+    /// The limits (the acceleration rows with the seat steps, module docs; clearance is not
+    /// checked).
     pub limits: limits::Limits,
     /// The objective.
     pub objective: Objective,
-    /// The `acc_max` row is held to `acc_max / (1 + seat_allowance)` ([`SEAT_OVERSHOOT`] from
-    /// [`PairProblem::new`], for the search; 0 to judge a design against `acc_max` itself on one
-    /// grid).
-    pub seat_allowance: f64,
 }
 
 /// One constraint of an evaluation: a limit row, or the duration at the partial lift.
@@ -544,7 +525,6 @@ impl PairProblem {
             options,
             limits,
             objective: Objective::default(),
-            seat_allowance: SEAT_OVERSHOOT,
         }
     }
 
@@ -735,22 +715,7 @@ impl PairProblem {
         ];
         let swept = Swept::of(&mech);
         let mut rows = limits::limit_rows(&self.limits, &runs, &sweeps, &curvature, swept.noun());
-        if self.seat_allowance != 0.0 {
-            if let Some(row) = rows.iter_mut().find(|r| r.name == "acc_max") {
-                row.limit /= 1.0 + self.seat_allowance;
-                row.description = format!(
-                    "largest valve acceleration, held to acc_max / (1 + {:.4}): the seat-stencil allowance (acc_max {})",
-                    self.seat_allowance, self.limits.acc_max
-                );
-            }
-        }
-        if let Some(row) = rows.iter_mut().find(|r| r.name == "jerk_max") {
-            let (value, at) = off_seat_jerk(&runs);
-            row.description =
-                "largest |jerk| off the seat (the seating step is the closing acceleration)".into();
-            row.value = Some(value);
-            row.at = at;
-        }
+        fold_seat_steps(&mut rows, &runs);
         let family = Family::from_runs(
             "pair candidate",
             "pair candidate",
@@ -967,35 +932,35 @@ fn simulate_parallel(
     Ok((runs, sweeps))
 }
 
-/// The largest |jerk| over all runs, leaving out [`SEAT_SAMPLES`] samples on each side of every
-/// change between zero and positive lift, with "cam angle, phase" where it occurs.
-pub fn off_seat_jerk(runs: &[Run]) -> (f64, String) {
-    let (mut best, mut at) = (0.0f64, "-".to_string());
+/// Adds the acceleration steps at the seats (each event's lifted branch extrapolated to its
+/// seats) to the `acc_max` and `acc_min` rows, where they go beyond the samples, with "cam
+/// angle, phase" of the lifted sample next to the seat.
+pub fn fold_seat_steps(rows: &mut [LimitRow], runs: &[Run]) {
     for r in runs {
-        let n = r.lift.len();
-        let open: Vec<bool> = r.lift.iter().map(|&v| v > 1e-9).collect();
-        let mut near = vec![false; n];
-        for i in 0..n {
-            if open[i] != open[(i + 1) % n] {
-                for k in 0..=2 * SEAT_SAMPLES {
-                    near[(i + n + k - SEAT_SAMPLES) % n] = true;
+        for e in &r.events {
+            let sides = [
+                (e.seat_acc_open, e.lifted_deg.0),
+                (e.seat_acc_close, e.lifted_deg.1),
+            ];
+            for (acc, deg) in sides {
+                let Some(a) = acc else { continue };
+                for row in rows.iter_mut() {
+                    let beyond = match (row.name.as_str(), row.value) {
+                        ("acc_max", Some(v)) => a > v,
+                        ("acc_min", Some(v)) => a < v,
+                        _ => false,
+                    };
+                    if beyond {
+                        row.value = Some(a);
+                        row.at = format!(
+                            "seat next to cam angle {deg:.1}°, phase {:.1}°",
+                            r.summary.phase_deg
+                        );
+                    }
                 }
-                near[(i + SEAT_SAMPLES + 1) % n] = true;
-            }
-        }
-        for (i, &skip) in near.iter().enumerate() {
-            let j = r.jerk[i].abs();
-            if !skip && (j > best || j.is_nan()) {
-                best = j;
-                at = format!(
-                    "cam angle {:.1}°, phase {:.1}°",
-                    r.cam_angle[i].to_degrees(),
-                    r.summary.phase_deg
-                );
             }
         }
     }
-    (best, at)
 }
 
 /// What a Nelder–Mead run ends with.
@@ -1093,29 +1058,6 @@ fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], edges: &[f64], tol:
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::run::Summary;
-
-    /// The run's 5-point second-derivative stencil on `f` at `x`, spacing 1.
-    fn stencil(f: &dyn Fn(f64) -> f64, x: f64) -> f64 {
-        (-f(x - 2.0) + 16.0 * f(x - 1.0) - 30.0 * f(x) + 16.0 * f(x + 1.0) - f(x + 2.0)) / 12.0
-    }
-
-    #[test]
-    fn the_seat_overshoot_is_the_stencils_worst_over_every_offset() {
-        // A closing at unit acceleration seats at 0 and stays there: f″ steps from 1 to 0.
-        let f = |x: f64| if x < 0.0 { 0.5 * x * x } else { 0.0 };
-        let mut worst = f64::NEG_INFINITY;
-        for i in 0..=10_000 {
-            let e = i as f64 / 10_000.0;
-            for k in -4..=4 {
-                worst = worst.max(stencil(&f, k as f64 + e));
-            }
-        }
-        // The scan's worst is 1 + 2/45 (the constant's value), to the scan's resolution.
-        assert!((worst - (1.0 + SEAT_OVERSHOOT)).abs() < 1e-6, "{worst}");
-        // Away from the step the stencil is exact on a parabola.
-        assert!((stencil(&f, -5.3) - 1.0).abs() < 1e-12);
-    }
 
     #[test]
     fn flank_family_has_a_lobe_a_cruise_and_a_lobe_and_closes() {
@@ -1208,51 +1150,6 @@ mod tests {
         }
         // Closed form for two equal members: the value itself.
         assert!((soft_min(&[(62.0, 0.0), (62.0, 1.0)], 62.0, 1.0) - 62.0).abs() < 1e-12);
-    }
-
-    fn run_of(lift: Vec<f64>, jerk: Vec<f64>) -> Run {
-        let n = lift.len();
-        let h = std::f64::consts::TAU / n as f64;
-        Run {
-            phase: 0.0,
-            cam_angle: (0..n).map(|i| i as f64 * h).collect(),
-            velocity: vec![0.0; n],
-            acceleration: vec![0.0; n],
-            jerk,
-            summary: Summary {
-                phase_deg: 100.0,
-                max_lift: 1.0,
-                max_lift_at_deg: 0.0,
-                duration_degca: 0.0,
-                acc_max: 0.0,
-                acc_min: 0.0,
-                unwanted_lift: None,
-                unwanted_at_deg: None,
-            },
-            lift,
-            events: Vec::new(),
-        }
-    }
-
-    #[test]
-    fn off_seat_jerk_leaves_out_the_seat_and_nothing_else() {
-        let n = 360;
-        // Open on samples 100..200; jerk spikes at both changes and a bump at 150.
-        let lift: Vec<f64> = (0..n)
-            .map(|i| if (100..200).contains(&i) { 1.0 } else { 0.0 })
-            .collect();
-        let mut jerk = vec![1.0; n];
-        for i in [97, 99, 100, 102, 197, 199, 200, 202] {
-            jerk[i] = 1e6;
-        }
-        jerk[150] = 40.0;
-        let (v, at) = off_seat_jerk(&[run_of(lift.clone(), jerk.clone())]);
-        assert_eq!(v, 40.0);
-        assert!(at.contains("cam angle 150.0°, phase 100.0°"), "{at}");
-        // Four samples from a change count again.
-        jerk[150] = 1.0;
-        jerk[95] = 50.0;
-        assert_eq!(off_seat_jerk(&[run_of(lift, jerk)]).0, 50.0);
     }
 
     #[test]

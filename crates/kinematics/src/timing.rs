@@ -134,6 +134,8 @@ mod tests {
             acc_min: 0.0,
             jerk_max: 0.0,
             lifted_deg: (open, close),
+            seat_acc_open: None,
+            seat_acc_close: None,
             closes: true,
         }
     }
