@@ -93,8 +93,9 @@ fn second_event(transfer: Transfer) -> Mechanism {
 }
 
 /// Seating of the second event at `phase_deg`: (acceleration at the last lifted sample, largest
-/// |jerk| within ±1° of seating, |du/dθ| of the contact there (per rad), the seating cam angle).
-fn seating(mech: &Mechanism, phase_deg: f64) -> (f64, f64, f64, f64) {
+/// |jerk| within ±1° of seating, |du/dθ| of the contact there (per rad), the seating cam angle,
+/// the event's seat step: the lifted branch's acceleration extrapolated to the seat).
+fn seating(mech: &Mechanism, phase_deg: f64) -> (f64, f64, f64, f64, f64) {
     let opts = RunOptions::default();
     let run = Run::simulate(mech, phase_deg.to_radians(), &opts).unwrap();
     let n = run.lift.len();
@@ -122,7 +123,13 @@ fn seating(mech: &Mechanism, phase_deg: f64) -> (f64, f64, f64, f64) {
     };
     let t = run.cam_angle[i];
     let u_dot = ((u_at(t) - u_at(t - h)) / h).abs();
-    (run.acceleration[i], jerk, u_dot, t.to_degrees())
+    let event = run
+        .events
+        .iter()
+        .find(|e| (e.lifted_deg.1 - t.to_degrees()).abs() < 1e-9)
+        .unwrap();
+    let step = event.seat_acc_close.unwrap();
+    (run.acceleration[i], jerk, u_dot, t.to_degrees(), step)
 }
 
 /// Phases where the eccentric's closing flank cuts the second event (the profile: 1.49 mm at
@@ -135,7 +142,7 @@ fn ramp_seats_with_continuous_acceleration_and_its_own_jerk() {
     let j_law = t.max_third_derivative().unwrap();
     let mech = second_event(t);
     for phase in CUTTING {
-        let (a, j, u_dot, at) = seating(&mech, phase);
+        let (a, j, u_dot, at, seat) = seating(&mech, phase);
         // The bound: near seating T′ = T″ = 0, so v‴ → V_max·T‴(0)·u̇³, the law's largest T‴.
         let bound = 9.0 * j_law * u_dot.powi(3);
         println!("ramp phase {phase}: seat {at:.1}°, a {a:.3}, |j| {j:.1}, u̇ {u_dot:.4}, bound {bound:.1}");
@@ -146,6 +153,13 @@ fn ramp_seats_with_continuous_acceleration_and_its_own_jerk() {
             "phase {phase}: a {a}, bound {bound}"
         );
         assert!(j <= 1.25 * bound, "phase {phase}: |j| {j} against {bound}");
+        // No step at the seat: the branch's acceleration extrapolated there is within one step
+        // of the bound's jerk (the derivatives are one-sided next to the seat, so a step would
+        // show here, not as a jerk spike).
+        assert!(
+            seat.abs() <= bound * 0.1f64.to_radians(),
+            "phase {phase}: seat step {seat}, bound {bound}"
+        );
     }
 }
 
@@ -155,10 +169,15 @@ fn cubic_ramp_seats_with_an_acceleration_step() {
     // acceleration step V_max·T″(0)·u̇² at seating.
     let mech = second_event(Transfer::Ramp { u_r: 0.1 });
     for phase in CUTTING {
-        let (a, j, u_dot, at) = seating(&mech, phase);
+        let (a, j, u_dot, at, seat) = seating(&mech, phase);
         let step = 9.0 * 2.0 / ((1.0 - 0.1 / 3.0) * 0.1) * u_dot * u_dot;
         println!("cubic phase {phase}: seat {at:.1}°, a {a:.3}, |j| {j:.1}, u̇ {u_dot:.4}, step {step:.1}");
         assert!(a > 0.5 * step, "phase {phase}: a {a}, step {step}");
+        // The event reports the step (the closed form uses u̇ one sample before the seat), and
+        // the jerk near the seat is the branch's own: a central stencil across the step gave
+        // about step / h there (7.5e5 at phase 70°).
+        assert!((seat / step - 1.0).abs() < 0.05, "phase {phase}: seat step {seat}, {step}");
+        assert!(j < 0.1 * step / 0.1f64.to_radians(), "phase {phase}: |j| {j}");
     }
 }
 
