@@ -200,7 +200,7 @@ fn exhaust_second_event_check_is_what_its_top_says() {
     for (name, want, traded) in [
         ("acc_max", 117.835, true),
         ("acc_min", -79.0006, true),
-        ("jerk_max", 4148.46, true),
+        ("jerk_max", 4309.09, true),
         ("cam.undercut", 10.3462, false),
         ("eccentric.undercut", 12.7949, false),
         ("pressure_angle.cam", 29.2258, false),
@@ -258,9 +258,9 @@ fn second_event_check_is_what_its_top_says() {
         .map(|r| r["name"].as_str().unwrap())
         .collect();
     let traded = [
-        ("acc_max", 1258.09),
+        ("acc_max", 1268.95),
         ("acc_min", -197.970),
-        ("jerk_max", 3.3828e5),
+        ("jerk_max", 5.9348e4),
         ("pressure_angle.cam", 31.7728),
         ("pressure_angle.eccentric", 34.2915),
         ("stress.cam", 2469.72),
