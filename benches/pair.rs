@@ -1,7 +1,8 @@
 //! Speed of one candidate evaluation of the pair optimiser (`hvvt optimise --pair`) on
 //! profiles/lift-reduction.toml: both pitch curves synthesised, 66 phases (75°..140° at 1°, the
-//! search's grid) simulated (run and pressure-angle sweep) at the search's 0.25° and at the
-//! spec's 0.1°, every constraint taken.
+//! search's grid) simulated (run and pressure-angle sweep) at the search's cam step (0.1°, the
+//! spec's, since the search judges the seat steps at the grid it reports on) and at the coarser
+//! 0.25° the search used before, every constraint taken.
 //!
 //! `cargo bench --bench pair`. Figures go in the closing notes, never in tests.
 

@@ -4,8 +4,7 @@
 //!
 //! The search simulates at a cam step of [`SEARCH_STEP_DEG`] (or the spec's, if coarser) and the
 //! spec's phase range at a step of at most [`SEARCH_PHASE_STEP_DEG`]; the best shape, its durations rounded to 1e-6°, is evaluated again at the
-//! spec's own cam step against the limits themselves (no seat-stencil allowance), and that
-//! evaluation is what is printed and pasted.
+//! spec's own cam step, and that evaluation is what is printed and pasted.
 
 use crate::error::AppError;
 use crate::settings::SimSettings;
@@ -22,8 +21,11 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-/// Cam step of the search, degrees (the final evaluation uses the spec's).
-pub const SEARCH_STEP_DEG: f64 = 0.25;
+/// Cam step of the search, degrees (the final evaluation uses the spec's). 0.1°, the shipped
+/// profiles' step: on the lift-reduction profile a search at 0.25° left the closing
+/// acceleration 0.13 mm/rad² above +70 at 0.1° (a peak of the branch between the coarser
+/// samples), so the search runs on the grid its result is reported on.
+pub const SEARCH_STEP_DEG: f64 = 0.1;
 
 /// Largest phase step of the search and the result, degrees: the closing acceleration dips
 /// between phases 5° apart (on the lift-reduction profile by 2 mm/rad² between 125° and 130°)

@@ -13,18 +13,18 @@ use std::path::{Path, PathBuf};
 /// of the pasted laws; durations as pasted).
 const BEST: PairShape = PairShape {
     cam_rise: Flank {
-        duration_deg: 94.65545,
-        t1: 0.21589853276360216,
-        t2: 0.22736048384855623,
-        positive: [0.9727274953532036, 1.00173108548555, 1.0],
-        negative: [1.0, 0.9653868797280623, 1.0160894427197975],
+        duration_deg: 94.571052,
+        t1: 0.21204709728629267,
+        t2: 0.22810457981903537,
+        positive: [1.0326372548285687, 1.0550136885753965, 1.0],
+        negative: [1.0, 1.0054407074711844, 1.0211169037103347],
     },
     eccentric_fall: Flank {
-        duration_deg: 88.851109,
-        t1: 0.8054671574827161,
-        t2: 0.8413322909208437,
-        positive: [1.1025212136965006, 1.059462940063725, 1.0],
-        negative: [1.0, 0.9587746688879087, 1.0276399263461797],
+        duration_deg: 88.586106,
+        t1: 0.8169732979048,
+        t2: 0.8445078656420109,
+        positive: [1.1359440916363697, 1.113465989837033, 1.0],
+        negative: [1.0, 0.8813722758163985, 1.045803104380417],
     },
 };
 
@@ -37,7 +37,7 @@ fn lr_variant(dir: &Path, from: &str, to: &str) -> PathBuf {
     p
 }
 
-/// The pair problem of the profile as the search saw it: 0.25° cam step, the spec's phase range
+/// The pair problem of the profile as the search saw it: 0.1° cam step, the spec's phase range
 /// at 1°.
 fn problem() -> PairProblem {
     let loaded = Loaded::read(&profile("lift-reduction.toml")).unwrap();
@@ -48,7 +48,7 @@ fn problem() -> PairProblem {
         loaded.spec.synthesis.step.to_radians(),
         phases,
         RunOptions {
-            step: 0.25f64.to_radians(),
+            step: 0.1f64.to_radians(),
             threshold: 0.3,
             event: None,
         },
@@ -125,9 +125,9 @@ fn the_profile_meets_every_limit_at_0_1_deg_and_1_deg_phase() {
         assert!(acc <= 70.0, "{p}");
         if lift >= 3.0 {
             floor_members += 1;
-            // The issue asks for 63 (within 10 % of +70) from 3 mm upward; the search reached
-            // 61.24 at 1° (the profile's header; 60.67 before): this pins what it reached.
-            assert!(acc >= 61.2, "{p}");
+            // The issue asks for 63 (within 10 % of +70) from 3 mm upward (61.24 before the
+            // per-branch derivatives let the search hold acc_max at 70 itself).
+            assert!(acc >= 63.0, "{p}");
         }
     }
     assert!(floor_members > 50, "{floor_members}");
@@ -137,10 +137,10 @@ fn the_profile_meets_every_limit_at_0_1_deg_and_1_deg_phase() {
 
 #[test]
 fn the_profile_meets_the_acceleration_limits_at_0_1_deg_phase_where_the_seat_moves() {
-    // Phases 120°..140° at 0.1° and the spec's 0.1° cam step, held to the limits themselves (no
-    // seat allowance): where the partial lifts seat at the start of the eccentric's seating
-    // lobe and the closing acceleration changes fastest with the phase (below 120° the valve
-    // closes at the lobe's top, the same at every phase).
+    // Phases 120°..140° at 0.1° (the search saw 1°) and the spec's 0.1° cam step: where the
+    // partial lifts seat at the start of the eccentric's seating lobe and the closing
+    // acceleration changes fastest with the phase (below 120° the valve closes at the lobe's
+    // top, the same at every phase). Then the whole range at 1° and half the cam step.
     let mut p = problem();
     p.phases_deg = (0..=200).map(|k| 120.0 + 0.1 * k as f64).collect();
     p.options.step = 0.1f64.to_radians();
@@ -150,11 +150,20 @@ fn the_profile_meets_the_acceleration_limits_at_0_1_deg_phase_where_the_seat_mov
         assert!(row(name).pass(), "{:?}", row(name));
     }
     assert!(row("acc_max").value.unwrap() <= 70.0);
-    // Between the 1° phases the closing acceleration dips lower than on them (61.24 at 127°):
-    // 60.92 at 126.6°, where the largest closing acceleration moves from the seating lobe's top
-    // to the seat. This pins what the 0.1° sweep shows.
+    // Between the 1° phases the closing acceleration dips lower than on them, where the
+    // largest closing acceleration moves from the seating lobe's top to the seat; the issue's
+    // 63 holds there too.
     let (o, at) = ev.objective.unwrap();
-    assert!(o >= 60.9, "{o} at phase {at}");
+    assert!(o >= 63.0, "{o} at phase {at}");
+    let mut p = problem();
+    p.options.step = 0.05f64.to_radians();
+    let ev = p.evaluate(&BEST).unwrap();
+    let row = |name: &str| ev.constraints.iter().find(|r| r.name == name).unwrap();
+    for name in ["acc_max", "acc_min", "jerk_max", "unwanted_lift"] {
+        assert!(row(name).pass(), "0.05°: {:?}", row(name));
+    }
+    let (o, at) = ev.objective.unwrap();
+    assert!(o >= 63.0, "0.05°: {o} at phase {at}");
 }
 
 #[test]

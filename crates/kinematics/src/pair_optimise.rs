@@ -1153,6 +1153,79 @@ mod tests {
     }
 
     #[test]
+    fn the_seat_steps_join_the_acceleration_rows_where_they_go_beyond_the_samples() {
+        // A closed-form event (lift 2·(1 − cos 5x) over 72°): both seats step to 50 mm/rad²,
+        // the samples next to them are a little below it (the branch's acceleration falls off
+        // the seat), so the rows take the seat value.
+        let n = 720;
+        let h = std::f64::consts::TAU / n as f64;
+        let start = 100.3 * h;
+        let lift: Vec<f64> = (0..n)
+            .map(|i| {
+                let x = i as f64 * h - start;
+                if x > 0.0 && x < std::f64::consts::TAU / 5.0 {
+                    2.0 * (1.0 - (5.0 * x).cos())
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let (velocity, acceleration, jerk) = crate::run::branch_derivatives(&lift, h);
+        let events = crate::events::find_events(&lift, &acceleration, &jerk, 0.3);
+        let sampled = acceleration
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(sampled < 50.0 - 1e-3, "{sampled}");
+        let run = Run {
+            phase: 0.0,
+            cam_angle: (0..n).map(|i| i as f64 * h).collect(),
+            velocity,
+            acceleration,
+            jerk,
+            summary: crate::run::Summary {
+                phase_deg: 110.0,
+                max_lift: 4.0,
+                max_lift_at_deg: 0.0,
+                duration_degca: 0.0,
+                acc_max: sampled,
+                acc_min: 0.0,
+                unwanted_lift: None,
+                unwanted_at_deg: None,
+            },
+            lift,
+            events,
+        };
+        let row = |name: &str, value: f64, bound: Bound| LimitRow {
+            name: name.into(),
+            description: String::new(),
+            value: Some(value),
+            limit: 0.0,
+            bound,
+            unit: "mm/rad²",
+            at: "sample".into(),
+        };
+        let mut rows = vec![
+            row("acc_max", sampled, Bound::Max),
+            row("acc_min", -100.0, Bound::Min),
+        ];
+        fold_seat_steps(&mut rows, &[run]);
+        let v = rows[0].value.unwrap();
+        assert!((v - 50.0).abs() < 1e-3, "{v}");
+        assert!(
+            rows[0].at.contains("seat next to cam angle"),
+            "{}",
+            rows[0].at
+        );
+        assert!(rows[0].at.contains("phase 110.0°"), "{}", rows[0].at);
+        // A seat step above the smallest acceleration leaves acc_min alone.
+        assert_eq!(
+            (rows[1].value, rows[1].at.as_str()),
+            (Some(-100.0), "sample")
+        );
+    }
+
+    #[test]
     fn nelder_mead_finds_the_minimum_of_a_quadratic_to_its_tolerance() {
         let mut calls = 0;
         let mut f = |x: &[f64]| {

@@ -176,8 +176,14 @@ fn cubic_ramp_seats_with_an_acceleration_step() {
         // The event reports the step (the closed form uses u̇ one sample before the seat), and
         // the jerk near the seat is the branch's own: a central stencil across the step gave
         // about step / h there (7.5e5 at phase 70°).
-        assert!((seat / step - 1.0).abs() < 0.05, "phase {phase}: seat step {seat}, {step}");
-        assert!(j < 0.1 * step / 0.1f64.to_radians(), "phase {phase}: |j| {j}");
+        assert!(
+            (seat / step - 1.0).abs() < 0.05,
+            "phase {phase}: seat step {seat}, {step}"
+        );
+        assert!(
+            j < 0.1 * step / 0.1f64.to_radians(),
+            "phase {phase}: |j| {j}"
+        );
     }
 }
 
