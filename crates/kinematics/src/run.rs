@@ -221,7 +221,7 @@ pub(crate) fn fd_weights(z: f64, x: &[f64], order: usize) -> Vec<f64> {
 /// branch on its own: a sample with lift ≤ [`SEATED_LIFT`] is on the zero-lift arc, where the
 /// lift is identically 0 and so is every derivative; a lifted sample whose central stencil
 /// (two samples each side) stays on lifted samples gets the central differences, and one next
-/// to a seat gets [`skewed_stencil`]'s one-sided differences over lifted samples only. The
+/// to a seat gets one-sided differences over lifted samples only. The
 /// seat (where the roller crosses from the arc onto the lift area) is a kink of the lift
 /// between two smooth branches, so no stencil differences across it.
 ///
