@@ -29,8 +29,8 @@ pub const SEARCH_STEP_DEG: f64 = 0.1;
 
 /// Largest phase step of the search and the result, degrees: the closing acceleration dips
 /// between phases 5° apart (on the lift-reduction profile by 2 mm/rad² between 125° and 130°)
-/// and a search on 2.5° left a member between its phases above the seat allowance (phase 134°),
-/// so the spec's range is resampled at this step when its own is coarser.
+/// and a search on 2.5° left a member between its phases above its acceleration bound (phase
+/// 134°), so the spec's range is resampled at this step when its own is coarser.
 pub const SEARCH_PHASE_STEP_DEG: f64 = 1.0;
 
 /// Softness of the smooth minimum the search maximises, mm/rad²
