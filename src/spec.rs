@@ -1002,7 +1002,12 @@ impl Loaded {
 
     // About 100 lines on purpose: one branch per segment kind, each validating its own fields
     // where they are read.
-    fn lift_curve(&self, name: &str, l: &LiftSpec, vmax: f64) -> Result<LiftCurve, SpecError> {
+    pub(crate) fn lift_curve(
+        &self,
+        name: &str,
+        l: &LiftSpec,
+        vmax: f64,
+    ) -> Result<LiftCurve, SpecError> {
         match (&l.segments, &l.table) {
             (Some(_), Some(_)) => Err(self.error(
                 &format!("{name}.lift"),

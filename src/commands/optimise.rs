@@ -11,8 +11,13 @@
 //! and the base dwell before its rise is kept.
 
 use crate::error::AppError;
+use crate::settings::SimSettings;
 use crate::spec::{LiftSpec, Loaded, SegmentSpec};
 use hvvt_export::table::to_json;
+use hvvt_kinematics::superposed::{
+    judge, stretch_eccentric, with_eccentric, MotionLimits, Stretch, Superposed,
+};
+use hvvt_kinematics::{KinematicsError, Mechanism};
 use hvvt_synthesis::law::{EndJerk, Law};
 use hvvt_synthesis::optimise::{
     compose, optimise_acceleration, optimise_best_standard, optimise_law, AccelerationFamily,
@@ -975,12 +980,170 @@ pub fn run(spec: &std::path::Path, flags: &Flags) -> Result<ExitCode, AppError> 
     let s = Settings::resolve(loaded, flags)?;
     let (o, elapsed) = optimise(loaded, &s)?;
     let segs = paste_segments(&o, &s).map_err(|e| s.event.error(loaded, e))?;
+    let with_cam = with_cam(loaded, &s, &o, &segs)?;
+    let segs = match &with_cam {
+        Some(w) => w.segments.clone(),
+        None => segs,
+    };
     if flags.json {
-        outln!("{}", json_output(&o, &s, &segs, elapsed)?);
+        outln!(
+            "{}",
+            json_output(&o, &s, &segs, with_cam.as_ref(), elapsed)?
+        );
     } else {
-        out!("{}", text_output(&o, &s, &segs, elapsed));
+        out!("{}", text_output(&o, &s, &segs, with_cam.as_ref(), elapsed));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Bracket of the flank stretch, degrees of rise + fall ([`stretch_eccentric`]'s tolerance).
+const WITH_CAM_TOLERANCE_DEG: f64 = 0.01;
+
+/// The eccentric's optimum judged by the valve motion it produces with the cam.
+pub struct WithCam {
+    /// The stretch that meets the limits with the cam.
+    pub stretch: Stretch,
+    /// The phases it was judged at, degrees.
+    pub phases_deg: Vec<f64>,
+    /// The limits it was judged against (the spec's `[limits]`).
+    pub limits: MotionLimits,
+    /// The segments to paste: the optimum's flanks × the factor, rounded up to 1e-6°.
+    pub segments: Vec<PasteSegment>,
+}
+
+/// For the eccentric's curve: the optimum simulated with the cam over the spec's phase range,
+/// its flanks slowed until the superposed valve motion meets `[limits]`
+/// (`hvvt_kinematics::superposed`). The cam's curve is judged alone, as before: `None`.
+fn with_cam(
+    loaded: &Loaded,
+    s: &Settings,
+    o: &Optimum,
+    segs: &[PasteSegment],
+) -> Result<Option<WithCam>, AppError> {
+    if s.curve != Curve::Eccentric {
+        return Ok(None);
+    }
+    let kin = |e: KinematicsError| match e {
+        KinematicsError::Synthesis { source, .. } => {
+            AppError::from(loaded.synthesis_error(&source))
+        }
+        e => AppError::from(e),
+    };
+    let sim = SimSettings::resolve(loaded, None, None, None)?;
+    let base = loaded.synthesize()?;
+    let text = segments_toml_around(segs, s.picked.as_ref());
+    let lift: LiftSpec = toml::from_str(&text).map_err(|e| {
+        AppError(format!(
+            "optimise: the pasted segments do not read back: {e}"
+        ))
+    })?;
+    let vmax = loaded.spec.valve.max_lift;
+    let curve = loaded
+        .lift_curve("eccentric", &lift, vmax)
+        .map_err(AppError::from)?;
+    let lead = usize::from(s.lead_deg * MICRO >= 0.5 && s.picked.is_none());
+    let rise = s.picked.as_ref().map_or(0, |p| p.before.len()) + lead;
+    let has_plateau = segs.iter().any(|g| g.kind == "plateau");
+    let fall = rise + if has_plateau { 2 } else { 1 };
+    let lim = loaded.limits();
+    let limits = MotionLimits {
+        acc_max: lim.acc_max,
+        acc_min: lim.acc_min,
+        jerk_max: lim.jerk_max,
+    };
+    let synthesis_step = loaded.spec.synthesis.step.to_radians();
+    let stretch = if has_plateau {
+        stretch_eccentric(
+            &base,
+            &curve,
+            rise,
+            fall,
+            synthesis_step,
+            &sim.phases_deg,
+            &sim.options,
+            &limits,
+            WITH_CAM_TOLERANCE_DEG,
+        )
+        .map_err(kin)?
+    } else {
+        // No plateau to give to the flanks: the optimum is judged, not stretched.
+        let d = with_eccentric(&base, curve.clone(), synthesis_step).map_err(kin)?;
+        let judged =
+            judge(&Mechanism::from_design(&d), &sim.phases_deg, &sim.options).map_err(kin)?;
+        Stretch {
+            factor: 1.0,
+            curve,
+            alone: judged,
+            judged,
+            meets: judged.meets(&limits),
+            evaluations: 1,
+        }
+    };
+    let segments = if stretch.meets && stretch.factor > 1.0 {
+        let stretched = Optimum {
+            rise_deg: o.rise_deg * stretch.factor,
+            fall_deg: o.fall_deg * stretch.factor,
+            plateau_deg: s.budget.event_deg - (o.rise_deg + o.fall_deg) * stretch.factor,
+            ..o.clone()
+        };
+        paste_segments(&stretched, s).map_err(|e| s.event.error(loaded, e))?
+    } else {
+        segs.to_vec()
+    };
+    Ok(Some(WithCam {
+        stretch,
+        phases_deg: sim.phases_deg,
+        limits,
+        segments,
+    }))
+}
+
+/// The with-the-cam lines of the text output.
+fn with_cam_text(w: &WithCam) -> String {
+    let st = &w.stretch;
+    let (first, last) = (w.phases_deg[0], w.phases_deg[w.phases_deg.len() - 1]);
+    let line = |label: &str, x: &Superposed| {
+        let v = x.violations(&w.limits);
+        let verdict = if v.is_empty() {
+            "meets [limits]".to_string()
+        } else {
+            v.iter()
+                .map(|(name, e, limit)| {
+                    format!(
+                        "{name} {:.3} against {limit} at phase {:.2}°, cam angle {:.2}°",
+                        e.value, e.phase_deg, e.cam_angle_deg
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
+        format!(
+            "  {label:<16} acc {:+.3} / {:+.3} mm/rad², |jerk| {:.1} mm/rad³: {verdict}\n",
+            x.acc_max.value, x.acc_min.value, x.jerk_max.value
+        )
+    };
+    let mut out = format!(
+        "with the cam (the valve simulated at {} phases {first}°..{last}°):\n",
+        w.phases_deg.len()
+    );
+    out += &line("curve alone", &st.alone);
+    if st.factor > 1.0 {
+        out += &line(&format!("flanks × {:.6}", st.factor), &st.judged);
+    }
+    out += &if st.meets {
+        format!(
+            "  ({} designs simulated; the pasted segments meet [limits] with the cam)\n\n",
+            st.evaluations
+        )
+    } else {
+        format!(
+            "  ({} designs simulated; no flank factor up to the whole plateau meets [limits] with \
+             the cam, the least violating is shown; the pasted segments are the curve-alone \
+             optimum; exit 1)\n\n",
+            st.evaluations
+        )
+    };
+    out
 }
 
 /// The result as JSON (`--json`).
@@ -988,6 +1151,7 @@ fn json_output(
     o: &Optimum,
     s: &Settings,
     segs: &[PasteSegment],
+    with_cam: Option<&WithCam>,
     elapsed: Duration,
 ) -> Result<String, AppError> {
     let toml = segments_toml_around(segs, s.picked.as_ref());
@@ -1039,11 +1203,36 @@ fn json_output(
     if let Some(p) = &s.picked {
         v["event_index"] = json!(p.index);
     }
+    if let Some(w) = with_cam {
+        let motion = |x: &Superposed| {
+            let e = |x: &hvvt_kinematics::superposed::Extreme| json!({ "value": x.value, "phase_deg": x.phase_deg, "cam_angle_deg": x.cam_angle_deg });
+            json!({
+                "acc_max": e(&x.acc_max),
+                "acc_min": e(&x.acc_min),
+                "jerk_max": e(&x.jerk_max),
+                "meets_limits": x.meets(&w.limits),
+            })
+        };
+        v["with_cam"] = json!({
+            "phases_deg": w.phases_deg,
+            "alone": motion(&w.stretch.alone),
+            "factor": w.stretch.factor,
+            "judged": motion(&w.stretch.judged),
+            "meets_limits": w.stretch.meets,
+            "evaluations": w.stretch.evaluations,
+        });
+    }
     to_json(&v).map_err(|e| AppError(format!("optimise JSON: {e}")))
 }
 
 /// The result as the printed table, with the segments to paste.
-fn text_output(o: &Optimum, s: &Settings, segs: &[PasteSegment], elapsed: Duration) -> String {
+fn text_output(
+    o: &Optimum,
+    s: &Settings,
+    segs: &[PasteSegment],
+    with_cam: Option<&WithCam>,
+    elapsed: Duration,
+) -> String {
     let toml = segments_toml_around(segs, s.picked.as_ref());
     let curve = s.curve.name();
     let which = s
@@ -1084,6 +1273,9 @@ fn text_output(o: &Optimum, s: &Settings, segs: &[PasteSegment], elapsed: Durati
         ),
         None => "flanks rounded up to 1e-6°".to_string(),
     };
+    if let Some(w) = with_cam {
+        out += &with_cam_text(w);
+    }
     out += &format!("# paste into [{curve}.lift] ({what}, durations add to 360°):\n{toml}");
     out
 }

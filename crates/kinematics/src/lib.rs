@@ -22,6 +22,7 @@ pub mod loads;
 pub mod measured;
 pub mod pair_optimise;
 mod run;
+pub mod superposed;
 pub mod timing;
 pub mod windows;
 
