@@ -20,6 +20,11 @@ pub const MAX_OUTLINE_POINTS: usize = 1_000;
 pub const MAX_SEGMENTS: usize = 360;
 /// Most control values (and knots) of an acceleration law.
 pub const MAX_CONTROLS: usize = 1_000;
+/// Most shape coefficients of a polynomial law (the library's own limit).
+pub const MAX_POLY_SHAPE: usize = hvvt_synthesis::polylaw::MAX_SHAPE;
+/// Largest |shape coefficient| of a polynomial law: the 6-7-8-9-10-11 law's own reach 2.4e5;
+/// beyond 1e12 the monomial sums lose every digit of the closed rise.
+pub const MAX_POLY_COEFF: f64 = 1e12;
 /// Smallest angle step (synthesis, simulation), degrees: 36 000 positions a revolution.
 pub const MIN_STEP_DEG: f64 = 0.01;
 /// Largest synthesis step, degrees.
@@ -342,23 +347,25 @@ impl Loaded {
         }
         for (i, sg) in segs.iter().enumerate() {
             let f = |x: &str| format!("{name}.lift.segments[{i}].{x}");
-            let (duration, to, acc, knots, fall) = match sg {
+            let (duration, to, acc, knots, coefficients, fall) = match sg {
                 SegmentSpec::Rise {
                     duration,
                     to,
                     acceleration,
                     knots,
+                    coefficients,
                     ..
-                } => (*duration, *to, acceleration, knots, false),
+                } => (*duration, *to, acceleration, knots, coefficients, false),
                 SegmentSpec::Fall {
                     duration,
                     to,
                     acceleration,
                     knots,
+                    coefficients,
                     ..
-                } => (*duration, *to, acceleration, knots, true),
+                } => (*duration, *to, acceleration, knots, coefficients, true),
                 SegmentSpec::Plateau { duration } | SegmentSpec::Dwell { duration } => {
-                    (*duration, None, &None, &None, false)
+                    (*duration, None, &None, &None, &None, false)
                 }
             };
             if !(duration.is_finite() && duration > 0.0 && duration <= 360.0) {
@@ -387,6 +394,23 @@ impl Loaded {
             }
             if let Some(a) = acc {
                 self.one_sign_change(&f("acceleration"), a, fall)?;
+            }
+            if let Some(c) = coefficients {
+                if c.len() > MAX_POLY_SHAPE {
+                    return Err(self.error(
+                        &f("coefficients"),
+                        format!("{} values: at most {MAX_POLY_SHAPE}", c.len()),
+                    ));
+                }
+                if let Some(k) = c
+                    .iter()
+                    .position(|x| !(x.is_finite() && x.abs() <= MAX_POLY_COEFF))
+                {
+                    return Err(self.error(
+                        &f("coefficients"),
+                        format!("value {k} is {}: must be finite, at most {MAX_POLY_COEFF:e} in magnitude", c[k]),
+                    ));
+                }
             }
         }
         Ok(())

@@ -8,7 +8,7 @@
 
 use hvvt_geometry::{Point, Vec2};
 use hvvt_kinematics::{Limits, Outlines};
-use hvvt_synthesis::law::{AccelerationLaw, EndJerk, Law};
+use hvvt_synthesis::law::{AccelerationLaw, EndJerk, Law, PolyTop, PolynomialLaw};
 use hvvt_synthesis::lift::{LiftCurve, Segment};
 use hvvt_synthesis::{
     Design, DesignInput, Disk, LayoutInput, Rocker, Sense, SynthesisError, Transfer, TransferTable,
@@ -325,6 +325,10 @@ pub enum SegmentSpec {
         knots: Option<Vec<f64>>,
         /// With `law = "acceleration"`: `"zero"` (default) or `"free"`.
         end_jerk: Option<String>,
+        /// With `law = "polynomial"`: the shape coefficients of `Q` in `s″ = u⁴·Q(u)`.
+        coefficients: Option<Vec<f64>>,
+        /// With `law = "polynomial"`: `"free"` (default), `"zero"` or `"dwell"`.
+        top: Option<String>,
     },
     Fall {
         law: String,
@@ -333,6 +337,8 @@ pub enum SegmentSpec {
         acceleration: Option<Vec<f64>>,
         knots: Option<Vec<f64>>,
         end_jerk: Option<String>,
+        coefficients: Option<Vec<f64>>,
+        top: Option<String>,
     },
     Plateau {
         duration: f64,
@@ -941,9 +947,36 @@ impl Loaded {
         acceleration: &Option<Vec<f64>>,
         knots: &Option<Vec<f64>>,
         end_jerk: &Option<String>,
+        (coefficients, top): (&Option<Vec<f64>>, &Option<String>),
         fall: bool,
     ) -> Result<Law, SpecError> {
         let field = |f: &str| format!("{name}.lift.segments[{i}].{f}");
+        let is_poly = law.trim().eq_ignore_ascii_case("polynomial");
+        if is_poly {
+            return self.polynomial_law(
+                name,
+                i,
+                coefficients,
+                top,
+                fall,
+                [
+                    ("acceleration", acceleration.is_some()),
+                    ("knots", knots.is_some()),
+                    ("end_jerk", end_jerk.is_some()),
+                ],
+            );
+        }
+        for (f, given) in [
+            ("coefficients", coefficients.is_some()),
+            ("top", top.is_some()),
+        ] {
+            if given {
+                return Err(self.error(
+                    &field(f),
+                    format!("applies only with law = \"polynomial\", not with law = \"{law}\""),
+                ));
+            }
+        }
         let is_acc = law.trim().eq_ignore_ascii_case("acceleration");
         let Some(shape) = acceleration else {
             if is_acc {
@@ -1000,6 +1033,49 @@ impl Loaded {
             })
     }
 
+    /// `law = "polynomial"`: the shape coefficients and the top's end condition; a fall is
+    /// the mirror of the rise they give (its dwell end at the segment's end).
+    fn polynomial_law(
+        &self,
+        name: &str,
+        i: usize,
+        coefficients: &Option<Vec<f64>>,
+        top: &Option<String>,
+        fall: bool,
+        others: [(&str, bool); 3],
+    ) -> Result<Law, SpecError> {
+        let field = |f: &str| format!("{name}.lift.segments[{i}].{f}");
+        for (f, given) in others {
+            if given {
+                return Err(self.error(
+                    &field(f),
+                    "applies only with law = \"acceleration\", not with law = \"polynomial\" \
+                     (its shape is coefficients = [...])",
+                ));
+            }
+        }
+        let top = match top.as_deref().map(str::trim) {
+            None => PolyTop::Free,
+            Some(t) if t.eq_ignore_ascii_case("free") => PolyTop::Free,
+            Some(t) if t.eq_ignore_ascii_case("zero") => PolyTop::Zero,
+            Some(t) if t.eq_ignore_ascii_case("dwell") => PolyTop::Dwell,
+            Some(other) => {
+                return Err(self.error(
+                    &field("top"),
+                    format!(
+                        "unknown end condition \"{other}\" (use \"free\", \"zero\" or \"dwell\")"
+                    ),
+                ))
+            }
+        };
+        let shape = coefficients.as_deref().unwrap_or(&[]);
+        let rise = PolynomialLaw::new(shape, top).map_err(|e| match e {
+            SynthesisError::InputCurve { reason, .. } => self.error(&field("coefficients"), reason),
+            other => self.synthesis_error(&other.located(name, Some(i))),
+        })?;
+        Ok(Law::polynomial(if fall { rise.reversed() } else { rise }))
+    }
+
     // About 100 lines on purpose: one branch per segment kind, each validating its own fields
     // where they are read.
     fn lift_curve(&self, name: &str, l: &LiftSpec, vmax: f64) -> Result<LiftCurve, SpecError> {
@@ -1023,6 +1099,8 @@ impl Loaded {
                             acceleration,
                             knots,
                             end_jerk,
+                            coefficients,
+                            top,
                         } => Segment::Rise {
                             law: self.segment_law(
                                 name,
@@ -1031,6 +1109,7 @@ impl Loaded {
                                 acceleration,
                                 knots,
                                 end_jerk,
+                                (coefficients, top),
                                 false,
                             )?,
                             duration_deg: *duration,
@@ -1043,6 +1122,8 @@ impl Loaded {
                             acceleration,
                             knots,
                             end_jerk,
+                            coefficients,
+                            top,
                         } => Segment::Fall {
                             law: self.segment_law(
                                 name,
@@ -1051,6 +1132,7 @@ impl Loaded {
                                 acceleration,
                                 knots,
                                 end_jerk,
+                                (coefficients, top),
                                 true,
                             )?,
                             duration_deg: *duration,

@@ -172,6 +172,8 @@ fn spec_segment_toml(seg: &SegmentSpec) -> String {
             acceleration,
             knots,
             end_jerk,
+            coefficients,
+            top,
         }
         | SegmentSpec::Fall {
             law,
@@ -180,6 +182,8 @@ fn spec_segment_toml(seg: &SegmentSpec) -> String {
             acceleration,
             knots,
             end_jerk,
+            coefficients,
+            top,
         } => {
             let kind = if matches!(seg, SegmentSpec::Rise { .. }) {
                 "rise"
@@ -201,6 +205,12 @@ fn spec_segment_toml(seg: &SegmentSpec) -> String {
             }
             if let Some(e) = end_jerk {
                 s += &format!(", end_jerk = \"{e}\"");
+            }
+            if let Some(c) = coefficients {
+                s += &format!(", coefficients = [{}]", list(c));
+            }
+            if let Some(t) = top {
+                s += &format!(", top = \"{t}\"");
             }
             s + " }"
         }

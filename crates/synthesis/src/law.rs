@@ -55,6 +55,7 @@
 //! mirror-image law for a fall.
 
 pub use crate::accel::{AccelerationLaw, EndJerk};
+pub use crate::polylaw::{PolyTop, PolynomialLaw};
 use crate::SynthesisError;
 use hvvt_geometry::Jet;
 use std::f64::consts::PI;
@@ -90,6 +91,9 @@ pub enum Law {
     /// [`crate::accel`]). Zero acceleration at both ends; zero jerk there too with
     /// [`EndJerk::Zero`].
     Acceleration(Arc<AccelerationLaw>),
+    /// Polynomial: `s″ = u⁴·Q(u)` with shape coefficients, closed exactly (see
+    /// [`crate::polylaw`]); leaves its dwell as `u⁶` like 6-7-8-9-10-11.
+    Polynomial(Arc<PolynomialLaw>),
 }
 
 /// The dimensionless extremes of a law's derivatives, closed-form (see the module docs).
@@ -186,12 +190,18 @@ impl Law {
             Law::ModifiedSine => mirrored(u, modified_sine_first_half),
             Law::ModifiedTrapezoid => mirrored(u, modified_trapezoid_first_half),
             Law::Acceleration(a) => a.eval(u),
+            Law::Polynomial(p) => p.eval(u),
         }
     }
 
     /// An acceleration-based law (shared behind an [`Arc`]).
     pub fn acceleration(law: AccelerationLaw) -> Law {
         Law::Acceleration(Arc::new(law))
+    }
+
+    /// A polynomial law (shared behind an [`Arc`]).
+    pub fn polynomial(law: PolynomialLaw) -> Law {
+        Law::Polynomial(Arc::new(law))
     }
 
     /// The acceleration-based law inside, if this is one.
@@ -208,6 +218,7 @@ impl Law {
     pub fn reversed(&self) -> Law {
         match self {
             Law::Acceleration(a) => Law::acceleration(a.reversed()),
+            Law::Polynomial(p) => Law::polynomial(p.reversed()),
             other => other.clone(),
         }
     }
@@ -225,6 +236,7 @@ impl Law {
             Law::ModifiedTrapezoid => "modified-trapezoid",
             Law::Harmonic => "harmonic",
             Law::Acceleration(_) => "acceleration",
+            Law::Polynomial(_) => "polynomial",
         }
     }
 
@@ -252,6 +264,7 @@ impl Law {
             }
             Law::Harmonic => sym(PI / 2.0, PI * PI / 2.0, PI * PI * PI / 2.0),
             Law::Acceleration(a) => a.coefficients(),
+            Law::Polynomial(p) => p.coefficients(),
         }
     }
 
@@ -268,6 +281,7 @@ impl Law {
         match self {
             Law::Poly4567 | Law::Poly67891011 => true,
             Law::Acceleration(a) => a.ends() == EndJerk::Zero,
+            Law::Polynomial(p) => p.zero_end_jerk(),
             _ => false,
         }
     }
@@ -294,13 +308,19 @@ impl Law {
                 "the acceleration law needs its control values (acceleration = [...])".to_string(),
             ));
         }
+        if key.eq_ignore_ascii_case("polynomial") {
+            // No shape coefficients: the lowest-degree free-top rise (Q of degree 1).
+            return PolynomialLaw::new(&[], PolyTop::Free)
+                .map(Law::polynomial)
+                .map_err(|e| e.located(curve, segment));
+        }
         Law::ALL
             .iter()
             .find(|l| l.name().eq_ignore_ascii_case(key))
             .cloned()
             .ok_or_else(|| {
                 fail(format!(
-                    "unknown motion law \"{name}\"; valid laws are {}, acceleration",
+                    "unknown motion law \"{name}\"; valid laws are {}, acceleration, polynomial",
                     Law::ALL.map(|l| l.name()).join(", ")
                 ))
             })
@@ -434,7 +454,7 @@ mod tests {
             Law::ModifiedSine => (0.5, 0.125, 0.875, 0.0),
             Law::ModifiedTrapezoid => (0.5, 0.25, 0.75, 0.0),
             Law::Harmonic => (0.5, 0.0, 1.0, 0.5),
-            Law::Acceleration(_) => unreachable!("not in Law::ALL"),
+            Law::Acceleration(_) | Law::Polynomial(_) => unreachable!("not in Law::ALL"),
         }
     }
 
@@ -446,7 +466,7 @@ mod tests {
             Law::Poly4567 => Some([(2.1875, 5e-5), (7.5132, 5e-5), (52.5, 5e-2)]),
             Law::ModifiedSine => Some([(1.7596, 5e-5), (5.5280, 5e-5), (69.466, 5e-4)]),
             Law::ModifiedTrapezoid => Some([(2.0, 0.0), (4.8881, 5e-5), (61.426, 5e-4)]),
-            Law::Harmonic | Law::Poly67891011 | Law::Acceleration(_) => None,
+            Law::Harmonic | Law::Poly67891011 | Law::Acceleration(_) | Law::Polynomial(_) => None,
         }
     }
 

@@ -16,6 +16,7 @@ mod layout;
 pub mod lever_rebuild;
 pub mod lift;
 pub mod optimise;
+pub mod polylaw;
 pub mod pose;
 pub mod rebuild;
 mod transfer;
