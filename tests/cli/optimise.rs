@@ -341,6 +341,70 @@ fn bad_acceleration_segments_name_the_field() {
 }
 
 #[test]
+fn bad_polynomial_segments_name_the_field() {
+    let d = tempfile::tempdir().unwrap();
+    let src = reference_text();
+    let rise = "{ kind = \"rise\", law = \"4-5-6-7\", duration = 93.0 }";
+    let cases = [
+        (
+            "{ kind = \"rise\", law = \"4-5-6-7\", duration = 93.0, coefficients = [1.0] }",
+            "cam.lift.segments[0].coefficients",
+            "applies only with law = \"polynomial\"",
+        ),
+        (
+            "{ kind = \"rise\", law = \"polynomial\", duration = 93.0, top = \"sideways\" }",
+            "cam.lift.segments[0].top",
+            "sideways",
+        ),
+        (
+            "{ kind = \"rise\", law = \"polynomial\", duration = 93.0, knots = [0.5] }",
+            "cam.lift.segments[0].knots",
+            "applies only with law = \"acceleration\"",
+        ),
+        (
+            // A large late coefficient makes the solved ones pull the velocity negative.
+            "{ kind = \"rise\", law = \"polynomial\", duration = 93.0, coefficients = [0.0, 0.0, 0.0, 1e6] }",
+            "cam.lift.segments[0].coefficients",
+            "reverses",
+        ),
+        (
+            "{ kind = \"rise\", law = \"polynomial\", duration = 93.0, coefficients = [1e13] }",
+            "cam.lift.segments[0].coefficients",
+            "at most 1e12",
+        ),
+    ];
+    for (seg, field, why) in cases {
+        let p = write(d.path(), "bad.toml", &src.replacen(rise, seg, 1));
+        let out = d.path().join("out");
+        fails_naming(
+            &["synth", p.to_str().unwrap(), "-o", out.to_str().unwrap()],
+            &["bad.toml:49:", field, why],
+        );
+        assert!(!out.exists(), "nothing written for {seg}");
+    }
+    // Without coefficients and with a dwell top the law is 6-7-8-9-10-11: the same lift.
+    let a = write(
+        d.path(),
+        "poly.toml",
+        &src.replace("law = \"4-5-6-7\"", "law = \"polynomial\", top = \"dwell\""),
+    );
+    let b = write(
+        d.path(),
+        "closed.toml",
+        &src.replace("law = \"4-5-6-7\"", "law = \"6-7-8-9-10-11\""),
+    );
+    let lift = |p: &std::path::Path| {
+        let o = hvvt(&["check", "--json", p.to_str().unwrap()]);
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v["events"][0]["events"][0]["acc_min_mm_per_rad2"]
+            .as_f64()
+            .unwrap()
+    };
+    let (pa, pb) = (lift(&a), lift(&b));
+    assert!((pa - pb).abs() < 1e-6 * pb.abs(), "{pa} vs {pb}");
+}
+
+#[test]
 fn bad_optimise_input_names_the_flag_or_field() {
     let spec = od4567();
     let s = spec.to_str().unwrap();

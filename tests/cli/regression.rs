@@ -172,11 +172,10 @@ fn export_writes_contour_points_at_the_chord_spacing_asked_for() {
     assert!(!bad.exists());
 }
 
-/// `profiles/exhaust-second-event.toml`: what its top says `hvvt check` finds — the three
-/// limits it trades (acceleration and jerk inside the cut) with their values, every geometric
-/// limit passing (the 6-7-8-9-10-11 flanks keep the disks regular under the seating ramp), the
-/// main event unchanged within 1 µm, the second event in the intake stroke once cut — pinned
-/// so that the statement stays true.
+/// `profiles/exhaust-second-event.toml`: what its top says `hvvt check` finds — every default
+/// limit passing (polynomial flanks: the main event within +70/−26, a regular disk under the
+/// seating ramp), with the values it states, the main event unchanged within 1 µm, the second
+/// event in the intake stroke once cut — pinned so that the statement stays true.
 #[test]
 fn exhaust_second_event_check_is_what_its_top_says() {
     let o = hvvt(&[
@@ -186,54 +185,47 @@ fn exhaust_second_event_check_is_what_its_top_says() {
     ]);
     assert_eq!(
         o.status.code(),
-        Some(1),
+        Some(0),
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let rows = v["limits"].as_array().unwrap();
     assert_eq!(rows.len(), 14);
+    assert!(rows.iter().all(|r| r["pass"].as_bool().unwrap()));
     let value = |name: &str| {
         let r = rows.iter().find(|r| r["name"] == name).unwrap();
-        (r["value"].as_f64().unwrap(), r["pass"].as_bool().unwrap())
+        r["value"].as_f64().unwrap()
     };
-    for (name, want, traded) in [
-        ("acc_max", 117.835, true),
-        ("acc_min", -79.0006, true),
-        ("jerk_max", 4148.46, true),
-        ("cam.undercut", 10.3462, false),
-        ("eccentric.undercut", 12.7949, false),
-        ("pressure_angle.cam", 29.2258, false),
-        ("pressure_angle.eccentric", 26.1356, false),
-        ("pressure_angle.rocker", 25.7021, false),
+    for (name, want) in [
+        ("acc_max", 67.5931),
+        ("acc_min", -25.3736),
+        ("jerk_max", 724.152),
+        ("cam.undercut", 9.11095),
+        ("eccentric.undercut", 10.2729),
+        ("pressure_angle.cam", 28.5770),
+        ("pressure_angle.eccentric", 29.1906),
+        ("pressure_angle.rocker", 25.7021),
     ] {
-        let (got, pass) = value(name);
-        assert_eq!(!pass, traded, "{name}: {got}");
+        let got = value(name);
         assert!(
             (got - want).abs() <= 1e-3 * want.abs(),
             "{name}: {got} vs {want}"
         );
     }
-    let failed: Vec<&str> = rows
-        .iter()
-        .filter(|r| !r["pass"].as_bool().unwrap())
-        .map(|r| r["name"].as_str().unwrap())
-        .collect();
-    assert_eq!(failed, ["acc_max", "acc_min", "jerk_max"]);
-    let (unchanged, pass) = value("main_event.unchanged");
-    assert!(pass && unchanged < 1e-6, "{unchanged}");
-    // Engine timing: the main event from 190.5 degCA before TDC to 5.5 after it at every
-    // phase; the second event at full lift up to phase 74°, closing in the intake stroke at 110°.
+    assert!(value("main_event.unchanged") < 1e-3);
+    // Engine timing: the main event from 191.7 degCA before TDC to 5.7 after it at every phase;
+    // the second event at full lift at phase 32°, closing in the intake stroke from 67° on.
     for run in v["events"].as_array().unwrap() {
         let main = &run["events"][0];
-        assert!((main["opening_crank_atdc_deg"].as_f64().unwrap() + 190.50).abs() < 0.01);
-        assert!((main["closing_crank_atdc_deg"].as_f64().unwrap() - 5.50).abs() < 0.01);
+        assert!((main["opening_crank_atdc_deg"].as_f64().unwrap() + 191.74).abs() < 0.01);
+        assert!((main["closing_crank_atdc_deg"].as_f64().unwrap() - 5.74).abs() < 0.01);
         let phase = run["phase_deg"].as_f64().unwrap();
-        if phase <= 74.0 {
+        if phase == 32.0 {
             let lift = run["events"][1]["max_lift_mm"].as_f64().unwrap();
-            assert!((lift - 2.0).abs() < 5e-4, "phase {phase}: {lift}");
+            assert!((lift - 2.0).abs() < 1e-3, "phase {phase}: {lift}");
         }
-        if phase == 110.0 {
+        if phase == 80.0 {
             assert_eq!(run["events"][1]["strokes"], "intake");
         }
     }

@@ -242,8 +242,10 @@ impl PolynomialLaw {
         q.extend_from_slice(shape);
         debug_assert_eq!(q.len(), n);
         let law = PolynomialLaw::from_q(shape.to_vec(), top, false, q);
-        // Round-off in s′ near the ends is ~1e-16 of cv; a genuine reversal is far larger.
-        if law.min_velocity < -1e-12 * law.coefficients.cv.max(1.0) {
+        // Horner's rounding in s′ is about ε·Σ|cₖ|: below that a "reversal" is noise (a shape
+        // whose velocity touches zero inside), above it the rise genuinely turns back.
+        let rounding = 8.0 * f64::EPSILON * law.q.iter().map(|c| c.abs()).sum::<f64>();
+        if law.min_velocity < -rounding.max(1e-12 * law.coefficients.cv) {
             return Err(err(format!(
                 "the closed rise reverses: its velocity reaches {:.6} (shape coefficients {:?}, \
                  top \"{}\")",
