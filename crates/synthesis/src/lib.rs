@@ -1,5 +1,6 @@
 //! Kinematic layout and synthesis of an HVVT valve train: input lift curves and motion laws
-//! (closed-form ones and the acceleration-based law of [`accel`]), input-curve optimisation for
+//! (closed-form ones, the acceleration-based law of [`accel`] and the polynomial law of
+//! [`polylaw`]), input-curve optimisation for
 //! the longest plateau under the acceleration, jerk and curvature limits ([`optimise`]),
 //! the working curve of the intermediate lever, the eccentric maximum lift from the zero-lift
 //! corners, and the cam and eccentric pitch curves and contours.

@@ -167,12 +167,14 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
         }
         a.swap(col, piv);
         b.swap(col, piv);
-        for row in col + 1..n {
-            let f = a[row][col] / a[col][col];
-            for k in col..n {
-                a[row][k] -= f * a[col][k];
+        let (top, rest) = a.split_at_mut(col + 1);
+        let pivot_row = &top[col];
+        for (i, r) in rest.iter_mut().enumerate() {
+            let f = r[col] / pivot_row[col];
+            for (x, p) in r[col..].iter_mut().zip(&pivot_row[col..]) {
+                *x -= f * p;
             }
-            b[row] -= f * b[col];
+            b[col + 1 + i] -= f * b[col];
         }
     }
     let mut x = vec![0.0; n];
@@ -302,7 +304,7 @@ impl PolynomialLaw {
         Jet::new(s * u3 * u3, v * u3 * u2, a * u2 * u2, j * u3)
     }
 
-    /// `s, s′, s″, s‴` at `u` in `[0, 1]` (callers clamp, as [`crate::Law::eval`] does).
+    /// `s, s′, s″, s‴` at `u` in `[0, 1]` (callers clamp, as [`crate::law::Law::eval`] does).
     pub fn eval(&self, u: f64) -> Jet {
         if self.mirrored {
             let r = self.rise(1.0 - u);
