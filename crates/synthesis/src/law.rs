@@ -225,7 +225,7 @@ impl Law {
 
     /// The law's name as a spec writes it: `cycloidal`, `3-4-5`, `4-5-6-7`, `6-7-8-9-10-11`,
     /// `modified-sine`,
-    /// `modified-trapezoid`, `harmonic`, `acceleration`.
+    /// `modified-trapezoid`, `harmonic`, `acceleration`, `polynomial`.
     pub fn name(&self) -> &'static str {
         match self {
             Law::Cycloidal => "cycloidal",
@@ -290,7 +290,9 @@ impl Law {
     /// where it occurs.
     ///
     /// Accepts the names of [`Law::name`] of the closed-form laws, ignoring ASCII case and
-    /// surrounding white space.
+    /// surrounding white space, and `polynomial`, which gives the shape-free polynomial law
+    /// with a free top ([`PolynomialLaw::new`] with no coefficients; a spec's `coefficients`
+    /// and `top` are read by the binary).
     ///
     /// # Errors
     ///
