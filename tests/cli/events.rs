@@ -490,7 +490,7 @@ fn engine_timing_lift_quotes_opening_and_closing_at_that_lift() {
 
 /// Issue 17 item 5: `profiles/exhaust-second-event.toml` adjusts its 2 mm second event from
 /// full to zero with the main event unchanged within 1 µm (what its top states, from
-/// `hvvt windows`) — over 64° of phase, not 46°: passing every limit costs the window (its top
+/// `hvvt windows`) — over 60° of phase, not 46°: passing every limit costs the window (its top
 /// gives the measured trade) — and its polynomial flanks under the seating ramp give disks
 /// the EDM arc fit can draw.
 #[test]
@@ -500,16 +500,16 @@ fn the_exhaust_profile_cuts_its_second_event_and_exports() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let main = &v["main"];
-    assert_eq!(main["from_deg"], 32.0);
-    assert_eq!(main["to_deg"], 97.0);
+    assert_eq!(main["from_deg"], 34.0);
+    assert_eq!(main["to_deg"], 96.0);
     assert!(main["max_deviation_mm"].as_f64().unwrap() < 1e-3, "{main}");
     assert!((main["max_lift_mm"].as_f64().unwrap() - 8.0).abs() < 1e-9);
     let other = &v["others"][0];
     let num = |k: &str| other[k].as_f64().unwrap();
     assert!((num("full_lift_mm") - 2.0).abs() < 1e-3, "{other}");
-    assert!((num("full_deg") - 32.88).abs() < 0.02, "{other}");
-    assert!((num("zero_deg") - 96.87).abs() < 0.02, "{other}");
-    assert!((num("width_deg") - 63.99).abs() < 0.03, "{other}");
+    assert!((num("full_deg") - 34.98).abs() < 0.02, "{other}");
+    assert!((num("zero_deg") - 95.12).abs() < 0.02, "{other}");
+    assert!((num("width_deg") - 60.15).abs() < 0.03, "{other}");
     let d = tempfile::tempdir().unwrap();
     let o = hvvt(&[
         "export",

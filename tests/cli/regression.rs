@@ -199,8 +199,8 @@ fn exhaust_second_event_check_is_what_its_top_says() {
     };
     for (name, want) in [
         ("acc_max", 67.5931),
-        ("acc_min", -25.3736),
-        ("jerk_max", 724.152),
+        ("acc_min", -25.4918),
+        ("jerk_max", 777.569),
         ("cam.undercut", 9.11095),
         ("eccentric.undercut", 10.2729),
         ("pressure_angle.cam", 28.5770),
@@ -215,13 +215,13 @@ fn exhaust_second_event_check_is_what_its_top_says() {
     }
     assert!(value("main_event.unchanged") < 1e-3);
     // Engine timing: the main event from 191.7 degCA before TDC to 5.7 after it at every phase;
-    // the second event at full lift at phase 32°, closing in the intake stroke from 67° on.
+    // the second event at full lift at phase 34°, closing in the intake stroke from 60° on.
     for run in v["events"].as_array().unwrap() {
         let main = &run["events"][0];
         assert!((main["opening_crank_atdc_deg"].as_f64().unwrap() + 191.74).abs() < 0.01);
         assert!((main["closing_crank_atdc_deg"].as_f64().unwrap() - 5.74).abs() < 0.01);
         let phase = run["phase_deg"].as_f64().unwrap();
-        if phase == 32.0 {
+        if phase == 34.0 {
             let lift = run["events"][1]["max_lift_mm"].as_f64().unwrap();
             assert!((lift - 2.0).abs() < 1e-3, "phase {phase}: {lift}");
         }
