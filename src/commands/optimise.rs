@@ -1003,7 +1003,11 @@ pub fn run(spec: &std::path::Path, flags: &Flags) -> Result<ExitCode, AppError> 
     } else {
         out!("{}", text_output(&o, &s, &segs, with_cam.as_ref(), elapsed));
     }
-    Ok(ExitCode::SUCCESS)
+    // A curve that breaks the valve limits with the cam fails like `check` does.
+    Ok(match with_cam {
+        Some(w) if !w.stretch.meets => ExitCode::from(1),
+        _ => ExitCode::SUCCESS,
+    })
 }
 
 /// Bracket of the flank stretch, degrees of rise + fall ([`stretch_eccentric`]'s tolerance).

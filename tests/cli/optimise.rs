@@ -644,3 +644,124 @@ fn bad_event_index_and_fall_limits_name_the_field() {
         );
     }
 }
+
+/// `s` (a `segments = [...]` block) with the durations of its rise and fall × `k` and the
+/// plateau between them taking the difference.
+fn flanks_scaled(block: &str, k: f64) -> String {
+    let mut gained = 0.0;
+    let mut lines: Vec<String> = Vec::new();
+    for line in block.lines() {
+        let kind = ["rise", "fall"]
+            .into_iter()
+            .find(|k| line.contains(&format!("kind = \"{k}\"")));
+        let Some(_) = kind else {
+            lines.push(line.to_string());
+            continue;
+        };
+        let at = line.find("duration = ").unwrap() + "duration = ".len();
+        let end = at + line[at..].find(',').unwrap();
+        let d: f64 = line[at..end].parse().unwrap();
+        gained += d * (k - 1.0);
+        lines.push(format!("{}{:.6}{}", &line[..at], d * k, &line[end..]));
+    }
+    let i = lines
+        .iter()
+        .position(|l| l.contains("kind = \"plateau\""))
+        .expect("a plateau");
+    let l = &lines[i];
+    let at = l.find("duration = ").unwrap() + "duration = ".len();
+    let end = at + l[at..].find(' ').unwrap();
+    let d: f64 = l[at..end].parse().unwrap();
+    lines[i] = format!("{}{:.6}{}", &l[..at], d - gained, &l[end..]);
+    lines.join("\n") + "\n"
+}
+
+/// The motion rows of `hvvt check --json` on `spec`: (acc_max, acc_min, jerk_max) as
+/// (value, pass).
+fn motion_rows(spec: &Path) -> [(f64, bool); 3] {
+    let o = hvvt(&["check", spec.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&o.stderr)));
+    let row = |name: &str| {
+        let r = v["limits"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["name"] == name)
+            .unwrap();
+        (r["value"].as_f64().unwrap(), r["pass"].as_bool().unwrap())
+    };
+    [row("acc_max"), row("acc_min"), row("jerk_max")]
+}
+
+#[test]
+fn an_eccentric_optimum_is_judged_with_the_cam_and_slowed_until_the_superposition_holds() {
+    // Lift reduction: the eccentric's fall superimposes on the cam's closing, so the curve-alone
+    // optimum (within acc_min -26 by itself) breaks -26 with the cam; the stretched flanks meet
+    // it, as `hvvt check` on the pasted spec confirms, and 0.2 % faster flanks break it again.
+    let d = tempfile::tempdir().unwrap();
+    let spec = profile("lift-reduction.toml");
+    let v = optimise_json(&[spec.to_str().unwrap(), "--curve", "eccentric"]);
+    let w = &v["with_cam"];
+    assert_eq!(w["alone"]["meets_limits"], false, "{w}");
+    assert!(
+        w["alone"]["acc_min"]["value"].as_f64().unwrap() < -30.0,
+        "{w}"
+    );
+    assert_eq!(w["meets_limits"], true, "{w}");
+    let k = w["factor"].as_f64().unwrap();
+    assert!(k > 1.05, "{k}");
+    let judged_min = w["judged"]["acc_min"]["value"].as_f64().unwrap();
+    assert!(
+        (-26.0..-25.9).contains(&judged_min),
+        "{judged_min}: the bound binds"
+    );
+
+    let src = std::fs::read_to_string(&spec).unwrap();
+    let block = v["segments_toml"].as_str().unwrap();
+    let pasted = write(
+        d.path(),
+        "pasted.toml",
+        &with_segments(&src, "eccentric.lift", block),
+    );
+    for (name, (value, pass)) in ["acc_max", "acc_min", "jerk_max"]
+        .iter()
+        .zip(motion_rows(&pasted))
+    {
+        assert!(pass, "{name} {value} with the stretched eccentric");
+    }
+    let faster = write(
+        d.path(),
+        "faster.toml",
+        &with_segments(&src, "eccentric.lift", &flanks_scaled(block, 0.998)),
+    );
+    let [_, (acc_min, pass), _] = motion_rows(&faster);
+    assert!(!pass, "0.2 % faster flanks still meet acc_min: {acc_min}");
+}
+
+#[test]
+fn an_eccentric_optimum_no_stretch_can_save_fails_with_exit_1_and_says_where() {
+    // 4-5-6-7 on lift reduction: slower flanks reach into the cam's opening before acc_min
+    // holds, so no factor meets the limits.
+    let spec = profile("lift-reduction.toml");
+    let o = hvvt(&[
+        "optimise",
+        spec.to_str().unwrap(),
+        "--curve",
+        "eccentric",
+        "--law",
+        "4-5-6-7",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("with the cam"), "{text}");
+    assert!(text.contains("acc_min"), "{text}");
+    assert!(text.contains("at phase"), "{text}");
+    assert!(text.contains("no flank factor"), "{text}");
+    assert!(text.contains("# paste into [eccentric.lift]"), "{text}");
+}

@@ -407,3 +407,77 @@ fn relative_excess(s: &Superposed, limits: &MotionLimits) -> f64 {
         + (s.acc_min.value / limits.acc_min - 1.0).max(0.0)
         + (s.jerk_max.value / limits.jerk_max - 1.0).max(0.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hvvt_synthesis::law::Law;
+
+    fn curve() -> LiftCurve {
+        LiftCurve::from_segments(
+            "eccentric",
+            9.0,
+            &[
+                Segment::Dwell { duration_deg: 20.0 },
+                Segment::Rise {
+                    law: Law::Poly4567,
+                    duration_deg: 80.0,
+                    to_mm: None,
+                },
+                Segment::Plateau { duration_deg: 60.0 },
+                Segment::Fall {
+                    law: Law::Poly4567,
+                    duration_deg: 70.0,
+                    to_mm: None,
+                },
+                Segment::Dwell {
+                    duration_deg: 130.0,
+                },
+            ],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn stretched_flanks_keep_the_event_and_scale_the_flank_accelerations() {
+        let c = curve();
+        let k = 1.25;
+        let s = stretch_flanks(&c, 1, 3, k).unwrap();
+        let d: Vec<f64> = s
+            .segments()
+            .unwrap()
+            .iter()
+            .map(|g| g.duration_deg())
+            .collect();
+        assert_eq!(d, vec![20.0, 100.0, 22.5, 87.5, 130.0]);
+        // The rise's acceleration at the same fraction of the flank falls as 1/k².
+        let at = |c: &LiftCurve, deg: f64| c.eval(deg.to_radians()).d2;
+        let (a0, a1) = (at(&c, 20.0 + 0.2 * 80.0), at(&s, 20.0 + 0.2 * 100.0));
+        assert!((a1 - a0 / (k * k)).abs() <= 1e-9 * a0.abs(), "{a0} {a1}");
+        // The fall ends where it did: the event keeps its length.
+        for c in [&c, &s] {
+            assert!(c.eval(229.0f64.to_radians()).v > 0.0);
+            assert!(c.eval(230.5f64.to_radians()).v.abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_stretch_the_plateau_cannot_hold_or_a_wrong_segment_is_refused() {
+        let c = curve();
+        // 60° of plateau over 150° of flanks: k up to 1.4.
+        assert!(stretch_flanks(&c, 1, 3, 1.4).is_ok());
+        for (rise, fall, k) in [
+            (1, 3, 1.41),
+            (1, 3, 0.9),
+            (0, 3, 1.1),
+            (1, 2, 1.1),
+            (2, 3, 1.1),
+        ] {
+            let e = stretch_flanks(&c, rise, fall, k).unwrap_err();
+            assert!(
+                matches!(e, KinematicsError::Option { field: "k", .. }),
+                "{e}"
+            );
+        }
+    }
+}
