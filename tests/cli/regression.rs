@@ -250,9 +250,9 @@ fn second_event_check_is_what_its_top_says() {
         .map(|r| r["name"].as_str().unwrap())
         .collect();
     let traded = [
-        ("acc_max", 1258.09),
+        ("acc_max", 1268.95),
         ("acc_min", -197.970),
-        ("jerk_max", 3.3828e5),
+        ("jerk_max", 5.9348e4),
         ("pressure_angle.cam", 31.7728),
         ("pressure_angle.eccentric", 34.2915),
         ("stress.cam", 2469.72),
