@@ -291,3 +291,30 @@ fn a_closed_stdout_ends_the_output_without_a_panic() {
         assert_eq!(out.status.code(), Some(code), "{spec}: {err}");
     }
 }
+
+/// `hvvt report … -o /dev/null` run as root replaced the device node with a regular file (the
+/// all-or-nothing writer renames a staged file over its target), and every later `> /dev/null`
+/// on the machine wrote into that file: cargo's target-info probe read it as its source and CI
+/// failed. A device, pipe or socket where an output goes is now refused, exit 2, and kept; a
+/// Unix socket stands in for the device here.
+#[cfg(unix)]
+#[test]
+fn an_output_onto_a_device_pipe_or_socket_is_refused_and_the_node_kept() {
+    use std::os::unix::fs::FileTypeExt;
+    let d = tempfile::tempdir().unwrap();
+    let sock = d.path().join("report.html");
+    let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
+    let o = hvvt(&[
+        "report",
+        profile("opening-duration.toml").to_str().unwrap(),
+        "-o",
+        sock.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("not a regular file"), "{err}");
+    assert!(std::fs::symlink_metadata(&sock)
+        .unwrap()
+        .file_type()
+        .is_socket());
+}

@@ -155,6 +155,25 @@ impl Outputs {
                 ));
             }
         }
+        // A device, pipe or socket where a file goes is refused before anything is written: the
+        // move in would replace it by a regular file (as root, `-o /dev/null` replaced the
+        // device node and every later `> /dev/null` wrote into that file), and the backup copy
+        // of a device such as /dev/zero would never end.
+        for (p, _) in &self.files {
+            if let Ok(m) = std::fs::symlink_metadata(p) {
+                let t = m.file_type();
+                if !(t.is_file() || t.is_dir() || t.is_symlink()) {
+                    return Err((
+                        p.clone(),
+                        io::Error::new(
+                            io::ErrorKind::InvalidInput,
+                            "not a regular file (a device, pipe or socket): outputs are written \
+                             as regular files, all or nothing; give a file or directory path",
+                        ),
+                    ));
+                }
+            }
+        }
         let mut created_dirs: Vec<PathBuf> = Vec::new();
         let mut staged: Vec<Staged> = Vec::with_capacity(self.files.len());
         let result = Self::stage(&self.files, &mut created_dirs, &mut staged)
@@ -305,6 +324,30 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_socket_pipe_or_device_where_a_file_goes_is_refused_and_kept() {
+        // A Unix socket stands in for /dev/null or a FIFO (made with std alone, and harmless
+        // if the refusal regressed): the set is refused, the socket stays a socket, the other
+        // file of the set is not written and nothing is staged.
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let sock = dir.path().join("out.html");
+        let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
+        let mut o = Outputs::new();
+        o.add(dir.path().join("a.csv"), "x\n");
+        o.add(&sock, "<html>");
+        let (path, e) = o.commit().unwrap_err();
+        assert_eq!(path, sock);
+        assert_eq!(e.kind(), io::ErrorKind::InvalidInput, "{e}");
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+        assert!(std::fs::symlink_metadata(&sock)
+            .unwrap()
+            .file_type()
+            .is_socket());
+        assert_eq!(listing(dir.path()), ["out.html"]);
     }
 
     fn listing(dir: &Path) -> Vec<String> {
