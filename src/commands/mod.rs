@@ -45,9 +45,20 @@ use hvvt_export::design_files::{design_tables, drawings};
 use hvvt_export::summary::synthesis_notes;
 use hvvt_export::table::Outputs;
 use hvvt_export::ExportError;
-use hvvt_kinematics::Evaluation;
+use hvvt_kinematics::{Evaluation, KinematicsError};
 use hvvt_synthesis::Design;
 use std::path::Path;
+
+/// A kinematics error of an optimiser's candidate or of the spec's design, as a message: a
+/// synthesis failure located in the spec.
+pub(crate) fn kin_error(loaded: &Loaded, e: KinematicsError) -> AppError {
+    match e {
+        KinematicsError::Synthesis { source, .. } => {
+            AppError::from(loaded.synthesis_error(&source))
+        }
+        e => AppError::from(e),
+    }
+}
 
 /// An export error as a message: located in the spec where it names a field.
 pub(crate) fn export_error(loaded: &Loaded, e: ExportError) -> AppError {

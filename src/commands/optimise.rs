@@ -10,6 +10,7 @@
 //! plateau + fall, degrees of the disk's own angle) defaults to the chosen curve's current one,
 //! and the base dwell before its rise is kept.
 
+use super::kin_error;
 use crate::error::AppError;
 use crate::settings::SimSettings;
 use crate::spec::{LiftSpec, Loaded, SegmentSpec};
@@ -17,7 +18,7 @@ use hvvt_export::table::to_json;
 use hvvt_kinematics::superposed::{
     judge, stretch_eccentric, with_eccentric, MotionLimits, Stretch, Superposed,
 };
-use hvvt_kinematics::{KinematicsError, Mechanism};
+use hvvt_kinematics::Mechanism;
 use hvvt_synthesis::law::{EndJerk, Law};
 use hvvt_synthesis::optimise::{
     compose, optimise_acceleration, optimise_best_standard, optimise_law, AccelerationFamily,
@@ -1037,12 +1038,7 @@ fn with_cam(
     if s.curve != Curve::Eccentric {
         return Ok(None);
     }
-    let kin = |e: KinematicsError| match e {
-        KinematicsError::Synthesis { source, .. } => {
-            AppError::from(loaded.synthesis_error(&source))
-        }
-        e => AppError::from(e),
-    };
+    let kin = |e| kin_error(loaded, e);
     let sim = SimSettings::resolve(loaded, None, None, None)?;
     let base = loaded.synthesize()?;
     let text = segments_toml_around(segs, s.picked.as_ref());

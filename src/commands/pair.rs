@@ -6,13 +6,14 @@
 //! spec's phase range at a step of at most [`SEARCH_PHASE_STEP_DEG`]; the best shape, its durations rounded to 1e-6°, is evaluated again at the
 //! spec's own cam step, and that evaluation is what is printed and pasted.
 
+use super::kin_error;
 use crate::error::AppError;
 use crate::settings::SimSettings;
 use crate::spec::Loaded;
 use hvvt_kinematics::pair_optimise::{
     PairEvaluation, PairOptions, PairProblem, PairProgress, PairShape,
 };
-use hvvt_kinematics::{KinematicsError, RunOptions};
+use hvvt_kinematics::RunOptions;
 use hvvt_synthesis::law::Law;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -50,16 +51,6 @@ const ACTIVE_FRACTION: f64 = 0.02;
 
 /// Micro-degrees per degree: pasted durations are exact decimals of 1e-6°.
 const MICRO: f64 = 1e6;
-
-/// A kinematics error of a candidate or of the spec's design, as a message.
-fn kin_error(loaded: &Loaded, e: KinematicsError) -> AppError {
-    match e {
-        KinematicsError::Synthesis { source, .. } => {
-            AppError::from(loaded.synthesis_error(&source))
-        }
-        e => AppError::from(e),
-    }
-}
 
 /// Rounds the durations to 1e-6° (what the pasted segments say).
 fn rounded(s: PairShape) -> PairShape {

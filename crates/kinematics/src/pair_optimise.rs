@@ -69,7 +69,7 @@ use crate::{KinematicsError, Mechanism, Run, RunOptions};
 use hvvt_synthesis::accel::{AccelerationLaw, EndJerk};
 use hvvt_synthesis::law::Law;
 use hvvt_synthesis::lift::{LiftCurve, PieceKind, Segment};
-use hvvt_synthesis::{synthesize_cam, synthesize_eccentric, Design, SynthesisError};
+use hvvt_synthesis::{synthesize_cam, Design, SynthesisError};
 use std::time::{Duration, Instant};
 
 /// The duration a family that never reaches the partial lift is counted with, degCA: a whole
@@ -658,22 +658,12 @@ impl PairProblem {
         let b = &self.base;
         let cam =
             synthesize_cam(&b.layout, |t| cam_lift.eval(t).v, self.synthesis_step).map_err(wrap)?;
-        let eccentric = synthesize_eccentric(
-            &b.layout,
-            &b.working,
-            |t| eccentric_lift.eval(t).v,
-            self.synthesis_step,
-        )
-        .map_err(wrap)?;
-        Ok(Design {
-            layout: b.layout.clone(),
-            derivations: b.derivations.clone(),
-            working: b.working.clone(),
+        let with_cam = Design {
             cam,
-            eccentric,
             cam_lift,
-            eccentric_lift,
-        })
+            ..b.clone()
+        };
+        crate::superposed::with_eccentric(&with_cam, eccentric_lift, self.synthesis_step)
     }
 
     /// Evaluates `shape` over the phases (module docs).

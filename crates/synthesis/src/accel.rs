@@ -191,7 +191,7 @@ pub struct AccelerationLaw {
 
 /// An [`SynthesisError::InputCurve`] of the curve `input` (callers relocate it with
 /// [`SynthesisError::located`]).
-fn err(reason: String) -> SynthesisError {
+pub(crate) fn err(reason: String) -> SynthesisError {
     SynthesisError::InputCurve {
         curve: "input".to_string(),
         segment: None,

@@ -22,6 +22,7 @@
 //! (on which the polynomial is monotone) and bisects each bracket down to adjacent floating-point
 //! numbers, so the extremes are those of the polynomial to rounding, with no sampling grid.
 
+use crate::accel::err;
 use crate::law::LawCoefficients;
 use crate::SynthesisError;
 use hvvt_geometry::Jet;
@@ -75,14 +76,6 @@ pub struct PolynomialLaw {
     q: Vec<f64>,
     coefficients: LawCoefficients,
     min_velocity: f64,
-}
-
-fn err(reason: String) -> SynthesisError {
-    SynthesisError::InputCurve {
-        curve: "input".to_string(),
-        segment: None,
-        reason,
-    }
 }
 
 /// Horner evaluation of `Σ p[k]·u^k`.
