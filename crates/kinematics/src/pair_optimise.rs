@@ -832,12 +832,11 @@ impl PairProblem {
         for k in 0.. {
             let step = RESTART_STEPS[k.min(RESTART_STEPS.len() - 1)];
             let edges: Vec<f64> = scales.iter().map(|s| s * step).collect();
-            let r = nelder_mead(&mut f, &x, &edges, options.tolerance);
-            let gain = fx - r.f;
-            let run_converged = r.converged;
-            if r.f < fx {
-                x = r.x;
-                fx = r.f;
+            let (rx, rf, run_converged) = nelder_mead(&mut f, &x, &edges, options.tolerance);
+            let gain = fx - rf;
+            if rf < fx {
+                x = rx;
+                fx = rf;
             }
             if !run_converged {
                 break;
@@ -953,96 +952,26 @@ pub fn fold_seat_steps(rows: &mut [LimitRow], runs: &[Run]) {
     }
 }
 
-/// What a Nelder–Mead run ends with.
-struct NmResult {
-    x: Vec<f64>,
-    f: f64,
-    converged: bool,
-}
-
-/// Nelder–Mead minimisation from `x0` with an axis-aligned initial simplex of edges `edges`,
-/// adaptive coefficients (Gao & Han 2012), until the spread of the simplex's values is within
-/// `tol` (absolute) or `f` refuses every point (the evaluation budget is spent: not converged).
-fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], edges: &[f64], tol: f64) -> NmResult {
-    let n = x0.len();
-    let nf = n as f64;
-    let (alpha, beta, gamma, delta) = (
-        1.0,
-        1.0 + 2.0 / nf,
-        0.75 - 1.0 / (2.0 * nf),
-        1.0 - 1.0 / nf.max(2.0),
-    );
-    let mut simplex: Vec<(Vec<f64>, f64)> = Vec::with_capacity(n + 1);
-    simplex.push((x0.to_vec(), f(x0)));
-    for (i, e) in edges.iter().enumerate() {
-        let mut x = x0.to_vec();
-        x[i] += e;
-        let fx = f(&x);
-        simplex.push((x, fx));
-    }
-    let point = |c: &[f64], d: &[f64], t: f64| -> Vec<f64> {
-        c.iter().zip(d).map(|(ci, di)| ci + t * (di - ci)).collect()
-    };
-    loop {
-        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        if simplex[n].1 - simplex[0].1 <= tol {
-            let (x, fx) = simplex.swap_remove(0);
-            return NmResult {
-                x,
-                f: fx,
-                converged: fx < REFUSED,
-            };
-        }
-        if simplex.iter().skip(1).all(|v| v.1 >= REFUSED) && simplex[0].1 < REFUSED {
-            // Either every neighbour is refused (budget spent, or a corner of the feasible
-            // set); the caller reads the budget.
-            let (x, fx) = simplex.swap_remove(0);
-            return NmResult {
-                x,
-                f: fx,
-                converged: false,
-            };
-        }
-        let mut c = vec![0.0; n];
-        for (x, _) in &simplex[..n] {
-            for (ci, xi) in c.iter_mut().zip(x) {
-                *ci += xi / nf;
-            }
-        }
-        let worst = simplex[n].0.clone();
-        let fw = simplex[n].1;
-        let xr = point(&c, &worst, -alpha);
-        let fr = f(&xr);
-        if fr < simplex[0].1 {
-            let xe = point(&c, &worst, -alpha * beta);
-            let fe = f(&xe);
-            simplex[n] = if fe < fr { (xe, fe) } else { (xr, fr) };
-            continue;
-        }
-        if fr < simplex[n - 1].1 {
-            simplex[n] = (xr, fr);
-            continue;
-        }
-        let (xc, fc) = if fr < fw {
-            let xc = point(&c, &xr, gamma);
-            let fc = f(&xc);
-            (xc, fc)
+/// A Nelder–Mead run from `x0` (edges `edges`) until the spread of the simplex's values is
+/// within `tol` (absolute; converged when the best is not refused) or every vertex but the best
+/// is refused (the evaluation budget is spent, or a corner of the feasible set: not converged;
+/// the caller reads the budget). Returns the best vertex, its value and whether it converged.
+fn nelder_mead(
+    f: &mut dyn FnMut(&[f64]) -> f64,
+    x0: &[f64],
+    edges: &[f64],
+    tol: f64,
+) -> (Vec<f64>, f64, bool) {
+    let mut converged = false;
+    let r = hvvt_synthesis::simplex::minimise(f, x0, edges, &mut |_, v| {
+        if v[v.len() - 1] - v[0] <= tol {
+            converged = v[0] < REFUSED;
+            true
         } else {
-            let xc = point(&c, &worst, gamma);
-            let fc = f(&xc);
-            (xc, fc)
-        };
-        if fc < fr.min(fw) {
-            simplex[n] = (xc, fc);
-            continue;
+            v[1..].iter().all(|&fv| fv >= REFUSED) && v[0] < REFUSED
         }
-        let best = simplex[0].0.clone();
-        for v in simplex.iter_mut().skip(1) {
-            let x = point(&best, &v.0, delta);
-            let fx = f(&x);
-            *v = (x, fx);
-        }
-    }
+    });
+    (r.x, r.f, converged)
 }
 
 #[cfg(test)]
@@ -1213,23 +1142,5 @@ mod tests {
             (rows[1].value, rows[1].at.as_str()),
             (Some(-100.0), "sample")
         );
-    }
-
-    #[test]
-    fn nelder_mead_finds_the_minimum_of_a_quadratic_to_its_tolerance() {
-        let mut calls = 0;
-        let mut f = |x: &[f64]| {
-            calls += 1;
-            (x[0] - 1.0).powi(2) + 10.0 * (x[1] + 2.0).powi(2) + 0.5 * (x[0] - 1.0) * (x[1] + 2.0)
-        };
-        let r = nelder_mead(&mut f, &[0.0, 0.0], &[0.5, 0.5], 1e-12);
-        assert!(r.converged);
-        assert!(r.f < 1e-10, "{}", r.f);
-        assert!(
-            (r.x[0] - 1.0).abs() < 1e-4 && (r.x[1] + 2.0).abs() < 1e-4,
-            "{:?}",
-            r.x
-        );
-        assert!(calls < 2000);
     }
 }

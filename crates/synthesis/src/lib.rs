@@ -20,6 +20,7 @@ pub mod optimise;
 pub mod polylaw;
 pub mod pose;
 pub mod rebuild;
+pub mod simplex;
 mod transfer;
 mod working;
 

@@ -1119,19 +1119,18 @@ pub fn optimise_acceleration(
             });
         }
         let step = RESTART_STEPS[run.min(RESTART_STEPS.len() - 1)];
-        let mut on_iter = |it: usize, best: f64| {
-            rep.report(iterations + it, evaluations.get(), best, false);
+        let cap = remaining.min(run_cap);
+        let edges = vec![step; x.len()];
+        let mut stop = |it: usize, values: &[f64]| {
+            if relative_spread(values) <= opts.tolerance || it >= cap {
+                return true;
+            }
+            rep.report(iterations + it + 1, evaluations.get(), values[0], false);
+            false
         };
-        let nm = nelder_mead(
-            &mut objective,
-            &x,
-            step,
-            opts.tolerance,
-            remaining.min(run_cap),
-            &mut on_iter,
-        );
+        let nm = crate::simplex::minimise(&mut objective, &x, &edges, &mut stop);
         iterations += nm.iterations;
-        spread = nm.spread;
+        spread = relative_spread(&nm.values);
         let gain = if nm.f < fx { (fx - nm.f) / nm.f } else { 0.0 };
         if nm.f < fx {
             x = nm.x;
@@ -1163,118 +1162,14 @@ pub fn optimise_acceleration(
     Ok(out)
 }
 
-/// What a Nelder–Mead run ends with.
-struct NmResult {
-    x: Vec<f64>,
-    f: f64,
-    iterations: usize,
-    spread: f64,
-}
-
-/// Nelder–Mead minimisation from `x0` with an axis-aligned initial simplex of edge `step`,
-/// adaptive coefficients (Gao & Han 2012), until the relative spread of the simplex's values is
-/// within `tol` (or `max_iter` iterations: not converged).
-fn nelder_mead(
-    f: &mut dyn FnMut(&[f64]) -> f64,
-    x0: &[f64],
-    step: f64,
-    tol: f64,
-    max_iter: usize,
-    on_iter: &mut dyn FnMut(usize, f64),
-) -> NmResult {
-    let n = x0.len();
-    let nf = n as f64;
-    let (alpha, beta, gamma, delta) = (
-        1.0,
-        1.0 + 2.0 / nf,
-        0.75 - 1.0 / (2.0 * nf),
-        1.0 - 1.0 / nf.max(2.0),
-    );
-    let mut simplex: Vec<(Vec<f64>, f64)> = Vec::with_capacity(n + 1);
-    simplex.push((x0.to_vec(), f(x0)));
-    for i in 0..n {
-        let mut x = x0.to_vec();
-        x[i] += step;
-        let fx = f(&x);
-        simplex.push((x, fx));
-    }
-    let spread_of = |s: &[(Vec<f64>, f64)]| {
-        let (b, w) = (s[0].1, s[n].1);
-        if b.is_finite() && w.is_finite() {
-            (w - b) / b.abs().max(f64::MIN_POSITIVE)
-        } else {
-            f64::INFINITY
-        }
-    };
-    let point = |c: &[f64], d: &[f64], t: f64| -> Vec<f64> {
-        c.iter().zip(d).map(|(ci, di)| ci + t * (di - ci)).collect()
-    };
-    let mut it = 0usize;
-    loop {
-        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let spread = spread_of(&simplex);
-        if spread <= tol {
-            let (x, fx) = simplex.swap_remove(0);
-            return NmResult {
-                x,
-                f: fx,
-                iterations: it,
-                spread,
-            };
-        }
-        if it >= max_iter {
-            let (x, fx) = simplex.swap_remove(0);
-            return NmResult {
-                x,
-                f: fx,
-                iterations: it,
-                spread,
-            };
-        }
-        it += 1;
-        on_iter(it, simplex[0].1);
-        // Centroid of all but the worst.
-        let mut c = vec![0.0; n];
-        for (x, _) in &simplex[..n] {
-            for (ci, xi) in c.iter_mut().zip(x) {
-                *ci += xi / nf;
-            }
-        }
-        let worst = simplex[n].0.clone();
-        let fw = simplex[n].1;
-        let xr = point(&c, &worst, -alpha);
-        let fr = f(&xr);
-        if fr < simplex[0].1 {
-            let xe = point(&c, &worst, -alpha * beta);
-            let fe = f(&xe);
-            simplex[n] = if fe < fr { (xe, fe) } else { (xr, fr) };
-            continue;
-        }
-        if fr < simplex[n - 1].1 {
-            simplex[n] = (xr, fr);
-            continue;
-        }
-        // Contraction: outside if the reflection beats the worst, else inside.
-        let (xc, fc) = if fr < fw {
-            let xc = point(&c, &xr, gamma);
-            let fc = f(&xc);
-            (xc, fc)
-        } else {
-            let xc = point(&c, &worst, gamma);
-            let fc = f(&xc);
-            (xc, fc)
-        };
-        if fc < fr.min(fw) {
-            simplex[n] = (xc, fc);
-            continue;
-        }
-        // Shrink toward the best.
-        let best = simplex[0].0.clone();
-        for v in simplex.iter_mut().skip(1) {
-            let x = point(&best, &v.0, delta);
-            let fx = f(&x);
-            *v = (x, fx);
-        }
+/// The spread of a Nelder–Mead simplex's values (best first) relative to the best: the
+/// convergence measure of [`SolveOptions::tolerance`]; infinite while a vertex is infeasible.
+fn relative_spread(values: &[f64]) -> f64 {
+    let (b, w) = (values[0], values[values.len() - 1]);
+    if b.is_finite() && w.is_finite() {
+        (w - b) / b.abs().max(f64::MIN_POSITIVE)
+    } else {
+        f64::INFINITY
     }
 }
 
