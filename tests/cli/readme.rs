@@ -618,3 +618,83 @@ fn readme_matcher_elides_and_masks() {
     assert!(!line_matches("a … z", "a b y"));
     assert_eq!(mask_timing("9.000 mm, 0.3 s, 2s"), "9.000 mm, … s, 2s");
 }
+
+/// The README's table of design strategies quotes, for each profile, the main event (a row
+/// that starts "second event": the second event) at the first and last phase or control angle
+/// of its range; those figures must be what `simulate` prints, so the table cannot go stale
+/// when a profile is redesigned (it had, twice). A row that quotes a duration (degCA) must
+/// quote the first member's to 0.1 degCA and, when the last member opens, the last one's; a
+/// row that quotes a lift in mm must quote the first member's to 0.01 mm (trailing zeros
+/// dropped).
+#[test]
+fn strategy_table_quotes_what_simulate_measures() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let start = readme
+        .find("## The paper's design strategies, and UniValve")
+        .expect("README has the strategies section");
+    let rows: Vec<&str> = readme[start..]
+        .lines()
+        .skip_while(|l| !l.starts_with("| `profiles/"))
+        .take_while(|l| l.starts_with("| `profiles/"))
+        .collect();
+    assert!(rows.len() >= 8, "the table has a row per profile: {rows:?}");
+    let mut errors = Vec::new();
+    for row in rows {
+        let file = row
+            .trim_start_matches("| `")
+            .split('`')
+            .next()
+            .unwrap()
+            .to_string();
+        let measured = row.trim_end_matches('|').rsplit('|').next().unwrap().trim();
+        let o = crate::hvvt(&["simulate", root().join(&file).to_str().unwrap(), "--json"]);
+        assert!(
+            o.status.success(),
+            "{file}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let members = v["phases"]
+            .as_array()
+            .or_else(|| v["control_angles"].as_array())
+            .unwrap_or_else(|| panic!("{file}: no phases or control angles"));
+        // A row about a second event quotes that event (the largest other one), else the main.
+        let second = measured.starts_with("second event");
+        let main = |m: &serde_json::Value| -> Option<(f64, f64)> {
+            let e = m["events"]
+                .as_array()?
+                .iter()
+                .filter(|e| (e["main"] == true) != second)
+                .max_by(|a, b| {
+                    let l = |e: &serde_json::Value| e["max_lift_mm"].as_f64().unwrap_or(0.0);
+                    l(a).total_cmp(&l(b))
+                })?;
+            Some((e["max_lift_mm"].as_f64()?, e["duration_degca"].as_f64()?))
+        };
+        let first = main(&members[0]).unwrap_or_else(|| panic!("{file}: first member closed"));
+        let last = main(&members[members.len() - 1]);
+        let mut want = Vec::new();
+        if measured.contains("degCA") {
+            want.push(format!("{:.1}", first.1));
+            if let Some(l) = last {
+                want.push(format!("{:.1}", l.1));
+            }
+        }
+        if measured.contains(" mm") {
+            // To 0.01 mm, trailing zeros dropped as the table writes them (9, 1.5, 8.55).
+            let mm = format!("{:.2}", first.0);
+            want.push(format!(
+                "{} mm",
+                mm.trim_end_matches('0').trim_end_matches('.')
+            ));
+        }
+        for w in want {
+            if !measured.contains(&w) {
+                errors.push(format!(
+                    "{file}: the README row says «{measured}», simulate gives {w}"
+                ));
+            }
+        }
+    }
+    assert!(errors.is_empty(), "{}", errors.join("\n"));
+}
