@@ -42,6 +42,10 @@ pub const TOLERANCE_MM: (f64, f64) = (1e-5, 0.1);
 pub const POINT_SPACING_MM: (f64, f64) = (1e-3, 10.0);
 /// Largest length or coordinate, mm (10 m).
 pub const MAX_MM: f64 = 1e4;
+/// Smallest valve lift V_max, mm: below it the lift is within a valve's lash and a lift
+/// gauge's resolution, and the kinematics' own tolerances (a seated valve is within 1e-9 mm)
+/// are no longer small against it (at 1e-9 mm the contact stresses came out infinite).
+pub const MIN_VALVE_LIFT_MM: f64 = 0.1;
 /// Smallest eccentricity of a static eccentric, mm.
 pub const MIN_ECCENTRICITY_MM: f64 = 1e-6;
 /// Smallest roller or pad radius, mm: each is a line contact whose Hertz stress goes as
@@ -320,7 +324,14 @@ impl Loaded {
                 ),
             ));
         }
-        self.length("valve.max_lift", s.valve.max_lift)?;
+        self.within(
+            "valve.max_lift",
+            s.valve.max_lift,
+            MIN_VALVE_LIFT_MM,
+            MAX_MM,
+            false,
+            " mm",
+        )?;
         if let Some(u) = s.working_curve.ramp {
             self.within(
                 "working_curve.ramp",
@@ -468,6 +479,23 @@ impl Loaded {
             true,
             " mm",
         )?;
+        // At or above the valve's lift no event ever opens: every duration, event and phase
+        // window would be empty. Said where the spec sets it (the default is 0.3 mm).
+        if sim.threshold >= s.valve.max_lift {
+            let field = if self.names("simulation.threshold") {
+                "simulation.threshold"
+            } else {
+                "valve.max_lift"
+            };
+            return Err(self.error(
+                field,
+                format!(
+                    "the duration threshold {} mm must lie below the valve's maximum lift {} mm \
+                     (valve.max_lift): at or above it the valve never opens",
+                    sim.threshold, s.valve.max_lift
+                ),
+            ));
+        }
         if !(sim.phase_step.is_finite() && sim.phase_step > 0.0) {
             return Err(self.error(
                 "simulation.phase_step",

@@ -70,6 +70,13 @@ impl SimSettings {
                     bounds::MAX_MM
                 )));
             }
+            let v = loaded.spec.valve.max_lift;
+            if t >= v {
+                return Err(AppError(format!(
+                    "--threshold {t:?}: must lie below the valve's maximum lift {v} mm \
+                     (valve.max_lift): at or above it the valve never opens"
+                )));
+            }
         }
         let step = step.unwrap_or(sim.step);
         let threshold = threshold.unwrap_or(sim.threshold);

@@ -664,6 +664,11 @@ impl Loaded {
         }
     }
 
+    /// Whether the spec's text sets `field` (a default does not).
+    pub fn names(&self, field: &str) -> bool {
+        locate_span(&self.source, field).is_some()
+    }
+
     /// An error about `field`, located.
     pub fn error(&self, field: &str, reason: impl std::fmt::Display) -> SpecError {
         SpecError {

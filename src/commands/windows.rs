@@ -3,11 +3,12 @@
 //! full lift to zero, where unwanted lift appears; with the `simulation.phase` ranges a
 //! profile can take from them.
 
+use super::kin_error;
 use crate::error::AppError;
 use crate::settings::SimSettings;
 use crate::spec::Loaded;
 use hvvt_export::windows::{windows_json, windows_text};
-use hvvt_kinematics::{phase_windows, Mechanism, RunOptions, WindowOptions};
+use hvvt_kinematics::{phase_windows, KinematicsError, Mechanism, RunOptions, WindowOptions};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -82,7 +83,31 @@ pub fn run(spec: &Path, flags: &Flags) -> Result<ExitCode, AppError> {
             ..settings.options
         },
     };
-    let w = phase_windows(&mech, &options)?;
+    let w = phase_windows(&mech, &options).map_err(|e| match e {
+        // The one option a user sets that the design itself can make unusable: say which
+        // flag or field chose the reference and what to do.
+        KinematicsError::Option {
+            field: "reference_deg",
+            reason,
+        } => {
+            let hint = "take a phase where the main event opens";
+            match (flags.reference, flags.phase) {
+                (Some(r), _) => AppError(format!("--reference {r}: {reason}; {hint}")),
+                (None, Some(p)) => AppError(format!(
+                    "--phase {p}: its first phase {a}° is the default reference, and {reason}; \
+                     {hint} with --reference"
+                )),
+                (None, None) => AppError::from(loaded.error(
+                    "simulation.phase",
+                    format!(
+                        "its first phase {a}° is `hvvt windows`' default reference, and {reason}; \
+                         {hint} with --reference"
+                    ),
+                )),
+            }
+        }
+        e => kin_error(&loaded, e),
+    })?;
     let id = loaded.design_id();
     if flags.json {
         outln!("{}", windows_json(&id, &w, &options));

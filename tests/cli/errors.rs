@@ -169,6 +169,54 @@ fn hostile_input_is_refused_with_place_and_cause() {
         Vec<&'a str>,
     );
     let cases: Vec<Case> = vec![
+        // Seed 21, case 771: a 1e-9 mm valve lift gave an infinite stress; at least 0.1 mm now.
+        (
+            "opening-duration.toml",
+            vec![(
+                "max_lift = 9.0                 # V_max",
+                "max_lift = 0.05 # V_max",
+            )],
+            vec!["check"],
+            vec!["m.toml:@:", "valve.max_lift", "[0.1, 10000] mm"],
+            vec![],
+        ),
+        // Seed 21, cases 466 and 931: a duration threshold above the valve's lift, so no event
+        // ever opened; named where the spec sets it, else at valve.max_lift.
+        (
+            "opening-duration.toml",
+            vec![("threshold = 0.3", "threshold = 9.5")],
+            vec!["simulate"],
+            vec![
+                "m.toml:@:",
+                "simulation.threshold",
+                "below the valve's maximum lift 9 mm",
+            ],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![
+                (
+                    "max_lift = 9.0                 # V_max",
+                    "max_lift = 0.2 # V_max",
+                ),
+                ("threshold = 0.3", ""),
+            ],
+            vec!["check"],
+            vec![
+                "m.toml:@:",
+                "valve.max_lift",
+                "threshold 0.3 mm must lie below",
+            ],
+            vec![],
+        ),
+        (
+            "opening-duration.toml",
+            vec![],
+            vec!["simulate", "--phase", "100", "--threshold", "9"],
+            vec!["--threshold 9.0:", "below the valve's maximum lift 9 mm"],
+            vec![],
+        ),
         // Found by the fuzz test (seed 14, case 114): a 1e308 kg valve overflowed every force
         // to inf; every loads magnitude is now bounded (1e6 in its unit).
         // Seed 14, case 142: a 1e-308 mm rocker-roller contact divided the Hertz pressure to inf.

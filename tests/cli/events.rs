@@ -352,6 +352,55 @@ fn windows_agree_with_a_brute_force_sweep() {
     }
 }
 
+/// A reference phase at which the valve stays shut (lift reduction beyond its range) is the
+/// flag's or the field's error, named: `--reference` when given, else `--phase` or
+/// `simulation.phase`, whose first phase is the default reference.
+#[test]
+fn windows_names_what_chose_a_reference_where_the_valve_stays_shut() {
+    let spec = profile("lift-reduction.toml");
+    let s = spec.to_str().unwrap();
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["--phase", "100:250:10", "--reference", "160"],
+            "--reference 160:",
+        ),
+        (
+            &["--phase", "160:250:10"],
+            "--phase 160:250:10: its first phase 160°",
+        ),
+        (&[], ""),
+    ];
+    for (flags, want) in cases {
+        let mut args = vec!["windows", s];
+        args.extend_from_slice(flags);
+        let o = hvvt(&args);
+        if want.is_empty() {
+            // The profile's own range opens at its first phase: no error.
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            continue;
+        }
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(want) && err.contains("does not open"), "{err}");
+        assert!(o.stdout.is_empty());
+    }
+    // The spec's own range with a shut first phase: located at simulation.phase.
+    let d = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(&spec)
+        .unwrap()
+        .replace("phase = [75.0, 140.0]", "phase = [160.0, 250.0]");
+    assert!(text.contains("phase = [160.0, 250.0]"));
+    let shut = d.path().join("shut.toml");
+    std::fs::write(&shut, text).unwrap();
+    let o = hvvt(&["windows", shut.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("shut.toml:") && err.contains(": simulation.phase: its first phase 160°"),
+        "{err}"
+    );
+}
+
 #[test]
 fn windows_command_prints_the_ranges_and_refuses_bad_flags() {
     let spec = profile("second-event.toml");

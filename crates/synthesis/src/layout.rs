@@ -887,6 +887,51 @@ impl Layout {
         (p3 - self.guide_point).angle()
     }
 
+    /// Which parts part company when the lever cannot follow the cam to lift `h1` with a static
+    /// eccentric at its full-lift control angle 0 (the synthesis motion), said in the layout's
+    /// terms; for a rotating eccentric, [`Layout::jam_reason`] at its full lift.
+    pub fn static_jam_reason(&self, h1: f64) -> String {
+        let Some(c) = self.static_pitch_circle(0.0) else {
+            return self.jam_reason(h1, self.eccentric.max_lift);
+        };
+        let circle = format!(
+            "the eccentric circle's pitch circle at control angle 0 ({:.3} mm about ({:.3}, {:.3}): \
+             the circle plus the roller)",
+            c.radius, c.center.x, c.center.y
+        );
+        if self.guided != Guided::CamRoller {
+            return format!(
+                "at cam lift {h1:.3} mm the lever cannot keep its guide point G ({}) on the guide \
+                 with P2 on {circle}; reduce cam.max_lift, or move the guide or the shafts",
+                self.guided.name()
+            );
+        }
+        let Ok(p1) = self.p1_at(h1) else {
+            // The cam roller leaves the guide: the eccentric plays no part in it.
+            return self.jam_reason(h1, 0.0);
+        };
+        let arm = self.axle_distance();
+        let d = p1.distance(c.center);
+        let how = if d > arm + c.radius {
+            format!(
+                "more than the lever arm P1→P2 ({arm:.3} mm) plus that radius: the cam's lift pulls \
+                 the lever off the eccentric; move E towards where P1 goes, lengthen the lever arm, \
+                 or reduce cam.max_lift"
+            )
+        } else {
+            format!(
+                "less than the difference of that radius and the lever arm P1→P2 ({arm:.3} mm): P2 \
+                 can no longer reach the circle; move E (and the circle) so that P1's path stays \
+                 within the lever arm of it, or reduce cam.max_lift"
+            )
+        };
+        format!(
+            "at cam lift {h1:.3} mm P1 moves to ({:.3}, {:.3}), {d:.3} mm from the centre of \
+             {circle}, {how}",
+            p1.x, p1.y
+        )
+    }
+
     /// Which circle pair fails when the lever cannot reach cam lift `h1` and eccentric lift
     /// `h2`, said in the layout's terms (what parts, how far apart, what to change) rather than
     /// as two circles that do not meet.

@@ -138,17 +138,29 @@ impl WorkingCurve {
             let u = (k as f64 - pad as f64) / n as f64;
             let (pose, p3) = synthesis_point(layout, u).map_err(|e| {
                 let h1 = u * layout.cam.max_lift;
-                if layout.static_eccentric.is_none() && layout.synthesis_pose(h1).is_err() {
+                if layout.synthesis_pose(h1).is_err() {
                     // The usual cause: a lift too large for the lever's reach. Say which parts
                     // part company, not which circles.
+                    let (eccentric, reason) = if layout.static_eccentric.is_some() {
+                        (
+                            "the static eccentric at control angle 0".to_string(),
+                            layout.static_jam_reason(h1),
+                        )
+                    } else {
+                        (
+                            format!(
+                                "the eccentric at its full lift {:.3} mm",
+                                layout.eccentric.max_lift
+                            ),
+                            layout.jam_reason(h1, layout.eccentric.max_lift),
+                        )
+                    };
                     SynthesisError::layout(
                         "cam.max_lift",
                         format!(
-                            "the lever jams along the synthesis motion (cam rising with the \
-                             eccentric at its full lift {:.3} mm) at cam lift {h1:.3} mm of {:.3} mm: {}",
-                            layout.eccentric.max_lift,
+                            "the lever jams along the synthesis motion (cam rising with \
+                             {eccentric}) at cam lift {h1:.3} mm of {:.3} mm: {reason}",
                             layout.cam.max_lift,
-                            layout.jam_reason(h1, layout.eccentric.max_lift)
                         ),
                     )
                 } else {
