@@ -188,10 +188,15 @@ pub fn speed_range(from: f64, to: f64, step: f64) -> Result<Vec<f64>, String> {
     if !(step.is_finite() && step > 0.0) {
         return Err(format!("step {step} rpm must be positive"));
     }
-    let n = ((to - from) / step + 1e-9).floor() as usize;
-    if n > 1000 {
-        return Err(format!("{} speeds are too many", n + 1));
+    // Counted in floating point: a step of 1e-308 rpm makes the count infinite, which a cast
+    // to usize would saturate (and `+ 1` then overflow).
+    let span = ((to - from) / step + 1e-9).floor();
+    if !(span <= 1000.0) {
+        return Err(format!(
+            "step {step} rpm over [{from}, {to}] gives more than 1001 speeds (at most 1001)"
+        ));
     }
+    let n = span as usize;
     let mut v: Vec<f64> = (0..=n).map(|k| from + k as f64 * step).collect();
     if v.last().is_some_and(|&l| to - l > 1e-9 * to.max(1.0)) {
         v.push(to);
@@ -451,5 +456,10 @@ mod tests {
         );
         assert!(speed_range(900.0, 500.0, 100.0).is_err());
         assert!(speed_range(0.0, 500.0, 0.0).is_err());
+        // Seed 33, case 541: a vanishing step, an infinite count (it overflowed in debug).
+        let e = speed_range(500.0, 2500.0, 1e-308).unwrap_err();
+        assert!(e.contains("more than 1001 speeds"), "{e}");
+        assert_eq!(speed_range(0.0, 1000.0, 1.0).unwrap().len(), 1001);
+        assert!(speed_range(0.0, 1001.0, 1.0).is_err());
     }
 }

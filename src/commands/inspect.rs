@@ -180,6 +180,9 @@ pub fn run(spec: &Path, f: &Flags) -> Result<ExitCode, AppError> {
     let tolerance = f.tolerance.unwrap_or(loaded.spec.limits.lift_deviation);
     let settings = SimSettings::resolve(&loaded, f.phase, None, None)?;
     let design = loaded.synthesize()?;
+    // An undercut part has no nominal contour to register to (its offset curve crosses
+    // itself): the same located error as synth and export.
+    super::refuse_undercut(&loaded, &design)?;
     let mech = Mechanism::from_design(&design);
     let cam = match f.cam {
         Some(p) => Some(rebuild(

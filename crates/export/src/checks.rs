@@ -6,11 +6,25 @@ use crate::table::to_json;
 use hvvt_kinematics::{Bound, EngineTiming, Evaluation, LimitRow, Swept};
 use serde_json::json;
 
+/// A cell: `-` for nothing to check, and words for a worst value that is not a number (a
+/// contact stress at a cusp of an undercut contour is infinite), not `inf`.
 fn num(x: Option<f64>) -> String {
     match x {
-        Some(v) if v.abs() >= 1e4 => format!("{v:.4e}"),
-        Some(v) => format!("{v:.4}"),
+        Some(v) if v.is_finite() && v.abs() >= 1e4 => format!("{v:.4e}"),
+        Some(v) if v.is_finite() => format!("{v:.4}"),
+        Some(v) => not_a_number(v).into(),
         None => "-".into(),
+    }
+}
+
+/// How a non-finite value reads: ±∞ as unbounded, NaN as undefined.
+fn not_a_number(v: f64) -> &'static str {
+    if v.is_nan() {
+        "undefined"
+    } else if v > 0.0 {
+        "unbounded"
+    } else {
+        "-unbounded"
     }
 }
 
@@ -77,14 +91,16 @@ pub fn text_table(rows: &[LimitRow]) -> String {
 fn json_value(x: Option<f64>) -> serde_json::Value {
     match x {
         Some(v) if v.is_finite() => json!(v),
-        Some(v) => json!(v.to_string()),
+        Some(v) => json!(not_a_number(v)),
         None => serde_json::Value::Null,
     }
 }
 
 /// The check as JSON: `{design, pass, phases_deg, limits: [{name, description, value, limit,
 /// bound, margin, unit, where, pass}], events: [{phase_deg, events: [...]}]}` (the events of
-/// every run, docs/events.md).
+/// every run, docs/events.md). `value` and `margin` are numbers, `null` where there is nothing
+/// to check, or the strings `"unbounded"`/`"-unbounded"`/`"undefined"` where the worst value
+/// is not finite (such a row fails).
 pub fn json_report(design_id: &str, ev: &Evaluation, timing: Option<&EngineTiming>) -> String {
     let limits: Vec<_> = ev
         .rows
@@ -149,4 +165,54 @@ pub fn check_text(design_id: &str, ev: &Evaluation, timing: Option<&EngineTiming
     out += "\n";
     out += &events_table(&ev.runs, ev.options.threshold, ev.swept(), timing);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(value: Option<f64>) -> LimitRow {
+        // An infinite worst value of a lower bound is minus infinity.
+        let bound = if value == Some(f64::NEG_INFINITY) {
+            Bound::Min
+        } else {
+            Bound::Max
+        };
+        LimitRow {
+            name: "stress.cam".into(),
+            description: String::new(),
+            value,
+            limit: 1500.0,
+            bound,
+            unit: "MPa",
+            at: "cam angle 186.0°".into(),
+        }
+    }
+
+    #[test]
+    fn a_value_that_is_not_a_number_reads_as_words_and_fails() {
+        for (v, word) in [
+            (f64::INFINITY, "unbounded"),
+            (f64::NEG_INFINITY, "-unbounded"),
+            (f64::NAN, "undefined"),
+        ] {
+            let (_, cells) = table_cells(&[row(Some(v))]);
+            assert_eq!(cells[0][1], word);
+            assert_eq!(cells[0][6], "FAIL");
+            assert!(
+                cells[0]
+                    .iter()
+                    .all(|c| !c.contains("inf") && !c.contains("NaN")),
+                "{:?}",
+                cells[0]
+            );
+            assert_eq!(json_value(Some(v)), json!(word));
+        }
+        let (_, cells) = table_cells(&[row(Some(1234.5)), row(None)]);
+        assert_eq!(
+            (cells[0][1].as_str(), cells[1][1].as_str()),
+            ("1234.5000", "-")
+        );
+        assert_eq!(json_value(Some(2.5)), json!(2.5));
+    }
 }

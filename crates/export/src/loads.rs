@@ -143,13 +143,13 @@ pub fn summary_text(fam: &LoadsFamily, swept: Swept) -> String {
             let st = &s.max_stress;
             let (lc, _) = s.limit.overall;
             out += &format!(
-                "{p:>9.2} {rpm:>7.0} {:>9.2} {:>9} {:>6} | {:>8.1} {:>6} {:>8.1} {:>6} {:>8.1} {:>6} {:>8.1} {:>6} | {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3} | {:>8} {:>9}\n",
-                e.value, c.name(), at(e),
-                st.cam.value, at(st.cam), st.eccentric.value, at(st.eccentric),
-                st.rocker.value, at(st.rocker), st.pad.value, at(st.pad),
-                s.cam_torque.mean, s.cam_torque.max.value,
-                s.eccentric_torque.mean, s.eccentric_torque.max.value,
-                s.total_torque.mean, s.total_torque.max.value,
+                "{p:>9.2} {rpm:>7.0} {:>9} {:>9} {:>6} | {:>8} {:>6} {:>8} {:>6} {:>8} {:>6} {:>8} {:>6} | {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} | {:>8} {:>9}\n",
+                fixed(e.value, 2), c.name(), at(e),
+                fixed(st.cam.value, 1), at(st.cam), fixed(st.eccentric.value, 1), at(st.eccentric),
+                fixed(st.rocker.value, 1), at(st.rocker), fixed(st.pad.value, 1), at(st.pad),
+                fixed(s.cam_torque.mean, 3), fixed(s.cam_torque.max.value, 3),
+                fixed(s.eccentric_torque.mean, 3), fixed(s.eccentric_torque.max.value, 3),
+                fixed(s.total_torque.mean, 3), fixed(s.total_torque.max.value, 3),
                 rpm_text(s.limit.overall.1.value), lc.name(),
             );
         }
@@ -175,6 +175,20 @@ pub fn summary_text(fam: &LoadsFamily, swept: Swept) -> String {
         }
     }
     out
+}
+
+/// `x` to `prec` decimals, or in words where it is not finite (a contact stress at a cusp
+/// of an undercut contour is infinite): `unbounded`, `-unbounded`, `undefined`.
+fn fixed(x: f64, prec: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.prec$}")
+    } else if x.is_nan() {
+        "undefined".into()
+    } else if x > 0.0 {
+        "unbounded".into()
+    } else {
+        "-unbounded".into()
+    }
 }
 
 fn num(x: f64) -> Value {
