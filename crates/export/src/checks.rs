@@ -2,7 +2,7 @@
 //! report, and the JSON document.
 
 use crate::summary::{events_json, events_table};
-use crate::table::to_json;
+use crate::table::{not_a_number, to_json};
 use hvvt_kinematics::{Bound, EngineTiming, Evaluation, LimitRow, Swept};
 use serde_json::json;
 
@@ -14,17 +14,6 @@ fn num(x: Option<f64>) -> String {
         Some(v) if v.is_finite() => format!("{v:.4}"),
         Some(v) => not_a_number(v).into(),
         None => "-".into(),
-    }
-}
-
-/// How a non-finite value reads: ±∞ as unbounded, NaN as undefined.
-fn not_a_number(v: f64) -> &'static str {
-    if v.is_nan() {
-        "undefined"
-    } else if v > 0.0 {
-        "unbounded"
-    } else {
-        "-unbounded"
     }
 }
 

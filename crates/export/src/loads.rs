@@ -177,17 +177,12 @@ pub fn summary_text(fam: &LoadsFamily, swept: Swept) -> String {
     out
 }
 
-/// `x` to `prec` decimals, or in words where it is not finite (a contact stress at a cusp
-/// of an undercut contour is infinite): `unbounded`, `-unbounded`, `undefined`.
+/// `x` to `prec` decimals, or in words where it is not finite (`table::not_a_number`).
 fn fixed(x: f64, prec: usize) -> String {
     if x.is_finite() {
         format!("{x:.prec$}")
-    } else if x.is_nan() {
-        "undefined".into()
-    } else if x > 0.0 {
-        "unbounded".into()
     } else {
-        "-unbounded".into()
+        crate::table::not_a_number(x).into()
     }
 }
 

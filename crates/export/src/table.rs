@@ -50,6 +50,19 @@ pub fn to_json<T: serde::Serialize + ?Sized>(value: &T) -> Result<String, serde_
     serde_json::to_string_pretty(value)
 }
 
+/// How a value that is not a number reads in a table or JSON: ±∞ as `unbounded` /
+/// `-unbounded`, NaN as `undefined` (a contact stress at a cusp of an undercut contour is
+/// infinite; printed as `inf` it would read as a figure).
+pub(crate) fn not_a_number(v: f64) -> &'static str {
+    if v.is_nan() {
+        "undefined"
+    } else if v > 0.0 {
+        "unbounded"
+    } else {
+        "-unbounded"
+    }
+}
+
 /// A set of output files, written all together or not at all.
 ///
 /// The guarantee of [`Outputs::commit`]: when it returns `Ok`, every file of the set holds its

@@ -910,26 +910,33 @@ impl Layout {
             // The cam roller leaves the guide: the eccentric plays no part in it.
             return self.jam_reason(h1, 0.0);
         };
+        format!(
+            "at cam lift {h1:.3} mm P1 moves to ({:.3}, {:.3}) and P2 can no longer sit on {circle}: \
+             {}",
+            p1.x,
+            p1.y,
+            self.p2_out_of_reach(p1, c.center, c.radius, "the circle's centre")
+        )
+    }
+
+    /// Why P2 cannot lie both on the lever (the lever arm from P1) and on the pitch circle of
+    /// radius `radius` about `center` (named `centre`): P1 too far from it, or too close.
+    fn p2_out_of_reach(&self, p1: Point, center: Point, radius: f64, centre: &str) -> String {
         let arm = self.axle_distance();
-        let d = p1.distance(c.center);
-        let how = if d > arm + c.radius {
+        let d = p1.distance(center);
+        if d > arm + radius {
             format!(
-                "more than the lever arm P1→P2 ({arm:.3} mm) plus that radius: the cam's lift pulls \
-                 the lever off the eccentric; move E towards where P1 goes, lengthen the lever arm, \
-                 or reduce cam.max_lift"
+                "P1 is then {d:.3} mm from {centre}, more than the lever arm P1→P2 ({arm:.3} mm) plus \
+                 the eccentric's pitch radius ({radius:.3} mm): the cam's lift pulls the lever off the \
+                 eccentric; move E towards where P1 goes, lengthen the lever arm, or reduce cam.max_lift"
             )
         } else {
             format!(
-                "less than the difference of that radius and the lever arm P1→P2 ({arm:.3} mm): P2 \
-                 can no longer reach the circle; move E (and the circle) so that P1's path stays \
-                 within the lever arm of it, or reduce cam.max_lift"
+                "P1 is then {d:.3} mm from {centre}, closer than the difference of the lever arm \
+                 P1→P2 ({arm:.3} mm) and the eccentric's pitch radius ({radius:.3} mm): the lever folds \
+                 over the eccentric; move E away from P1's path or reduce the lifts"
             )
-        };
-        format!(
-            "at cam lift {h1:.3} mm P1 moves to ({:.3}, {:.3}), {d:.3} mm from the centre of \
-             {circle}, {how}",
-            p1.x, p1.y
-        )
+        }
     }
 
     /// Which circle pair fails when the lever cannot reach cam lift `h1` and eccentric lift
@@ -975,25 +982,11 @@ impl Layout {
                 );
             }
         };
-        let arm = self.axle_distance();
-        let r_ecc = self.eccentric.base_pitch_radius() + h2;
-        let d = p1.distance(self.eccentric.center);
         if self.p2_at(p1, h2).is_ok() {
             return format!("the lever reaches cam lift {h1:.3} mm and eccentric lift {h2:.3} mm");
         }
-        let how = if d > arm + r_ecc {
-            format!(
-                "P1 is then {d:.3} mm from E, more than the lever arm P1→P2 ({arm:.3} mm) plus the \
-                 eccentric's pitch radius ({r_ecc:.3} mm): the cam's lift pulls the lever off the \
-                 eccentric; move E towards where P1 goes, lengthen the lever arm, or reduce cam.max_lift"
-            )
-        } else {
-            format!(
-                "P1 is then {d:.3} mm from E, closer than the difference of the lever arm P1→P2 \
-                 ({arm:.3} mm) and the eccentric's pitch radius ({r_ecc:.3} mm): the lever folds over \
-                 the eccentric; move E away from P1's path or reduce the lifts"
-            )
-        };
+        let r_ecc = self.eccentric.base_pitch_radius() + h2;
+        let how = self.p2_out_of_reach(p1, self.eccentric.center, r_ecc, "E");
         format!(
             "at cam lift {h1:.3} mm P1 moves to ({:.3}, {:.3}) and the eccentric roller at lift \
              {h2:.3} mm can no longer sit on the lever: {how}",
