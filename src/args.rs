@@ -185,7 +185,7 @@ pub enum Command {
         #[arg(long)]
         pair: bool,
         /// With --pair: most candidate evaluations (default 1000, at most 5000).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         evaluations: Option<usize>,
     },
     /// Find the phase windows of the design: where the main event stays unchanged, where
@@ -294,4 +294,45 @@ pub enum Command {
         #[arg(short, long, default_value = "hvvt-demo")]
         output: PathBuf,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Args;
+    use clap::CommandFactory;
+    use std::any::TypeId;
+
+    /// Every numeric flag takes a value that starts with '-', so that `--evaluations -1` is
+    /// refused by the flag's own range check (naming it), not by clap as an unknown argument
+    /// with a tip that fails.
+    #[test]
+    fn every_numeric_flag_takes_a_negative_value_to_refuse_it_by_name() {
+        let numeric = [
+            TypeId::of::<f64>(),
+            TypeId::of::<usize>(),
+            TypeId::of::<u64>(),
+            TypeId::of::<u32>(),
+            TypeId::of::<i64>(),
+        ];
+        let cmd = Args::command();
+        let mut seen = 0;
+        for sub in cmd.get_subcommands() {
+            for arg in sub.get_arguments() {
+                let t = arg.get_value_parser().type_id();
+                if numeric.iter().any(|n| t == *n) {
+                    seen += 1;
+                    assert!(
+                        arg.is_allow_hyphen_values_set(),
+                        "hvvt {} --{}: add allow_hyphen_values = true",
+                        sub.get_name(),
+                        arg.get_id()
+                    );
+                }
+            }
+        }
+        assert!(
+            seen >= 10,
+            "only {seen} numeric flags found: the test lost its subject"
+        );
+    }
 }

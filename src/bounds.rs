@@ -89,9 +89,25 @@ fn exact2(v: &[f64]) -> Result<[f64; 2], String> {
     }
 }
 
-/// Reads at most `max` bytes of `path`; more is an error naming the bound.
+pub use hvvt_export::quote::short;
+
+/// The files this process has read through [`read_bounded`] (the spec, its tables, a DXF, a
+/// measured lift): `error::commit` refuses an output set that would replace one of them. Kept
+/// here, where every input enters, so that no command can forget to declare one.
+static INPUTS: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// The files read so far (see [`read_bounded`]).
+pub fn inputs_read() -> Vec<std::path::PathBuf> {
+    INPUTS.lock().map(|v| v.clone()).unwrap_or_default()
+}
+
+/// Reads at most `max` bytes of `path`; more is an error naming the bound. The path is
+/// remembered as an input of this run ([`inputs_read`]).
 pub fn read_bounded(path: &std::path::Path, max: u64) -> Result<Vec<u8>, String> {
     use std::io::Read;
+    if let Ok(mut v) = INPUTS.lock() {
+        v.push(path.to_path_buf());
+    }
     let f = std::fs::File::open(path).map_err(|e| e.to_string())?;
     let mut buf = Vec::new();
     f.take(max + 1)
@@ -212,7 +228,44 @@ impl Loaded {
         self.validate_settings()?;
         self.validate_limits()?;
         self.validate_dynamics()?;
+        self.loads()?;
         self.design_input().map(|_| ())
+    }
+
+    /// `[optimise]`'s names, which only `optimise` used to read: every command refuses a
+    /// `law = "bogus"` the optimiser would refuse.
+    fn validate_optimise_names(&self) -> Check {
+        let o = &self.spec.optimise;
+        let one_of = |field: &str, v: &Option<String>, names: &[&str]| match v {
+            Some(v) if !names.iter().any(|n| v.trim().eq_ignore_ascii_case(n)) => Err(self.error(
+                field,
+                format!("unknown value \"{}\" (use {})", short(v), names.join(", ")),
+            )),
+            _ => Ok(()),
+        };
+        one_of("optimise.curve", &o.curve, &["cam", "eccentric"])?;
+        one_of(
+            "optimise.continuity",
+            &o.continuity,
+            &["acceleration", "jerk"],
+        )?;
+        if let Some(law) = &o.law {
+            let key = law.trim();
+            let named = key.eq_ignore_ascii_case("acceleration")
+                || key.eq_ignore_ascii_case("best")
+                || hvvt_synthesis::law::Law::parse("optimise", None, key).is_ok();
+            if !named {
+                let names = hvvt_synthesis::law::Law::ALL.map(|l| l.name()).join(", ");
+                return Err(self.error(
+                    "optimise.law",
+                    format!(
+                        "unknown law \"{}\" (use acceleration, best, {names})",
+                        short(key)
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     // One statement per field in the order docs/spec.md lists them.
@@ -514,6 +567,7 @@ impl Loaded {
                 format!("unknown DXF version \"{}\" (use r12 or r2000)", x.format),
             ));
         }
+        self.validate_optimise_names()?;
         let o = &s.optimise;
         if let Some(ev) = o.event {
             self.within("optimise.event", ev, 0.0, 360.0, false, "°")?;
@@ -646,5 +700,51 @@ impl Loaded {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every fixed-size array a spec field deserialises is read exactly: serde's own array
+    /// impl stops after N elements and toml drops the rest silently (`loads.speed = [500,
+    /// 1000, 2500]` ran at 1000 rpm). A field of type `[f64; 2]` (bare, in an `Option` or a
+    /// `Vec`) in any `src/spec*.rs` must name one of the exact readers above it.
+    #[test]
+    fn every_fixed_size_spec_array_is_read_exactly() {
+        let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+        let mut fields = 0;
+        for entry in std::fs::read_dir(&src).unwrap() {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            if !(name.starts_with("spec") && name.ends_with(".rs")) {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            let lines: Vec<&str> = text.lines().collect();
+            for (i, l) in lines.iter().enumerate() {
+                let l = l.trim();
+                let is_field =
+                    l.starts_with("pub ") && !l.starts_with("pub fn") && l.ends_with(',');
+                if !(is_field && l.contains("[f64; ")) {
+                    continue;
+                }
+                fields += 1;
+                let attrs = lines[..i]
+                    .iter()
+                    .rev()
+                    .map(|a| a.trim())
+                    .take_while(|a| a.starts_with("#[") || a.starts_with("///"));
+                let exact = attrs.into_iter().any(|a| a.contains("crate::bounds::xy"));
+                assert!(
+                    exact,
+                    "{name}:{}: `{l}` needs #[serde(deserialize_with = \"crate::bounds::xy…\")]",
+                    i + 1
+                );
+            }
+        }
+        assert!(
+            fields >= 20,
+            "only {fields} array fields found: the test lost its subject"
+        );
     }
 }

@@ -36,13 +36,55 @@ impl From<hvvt_kinematics::KinematicsError> for AppError {
     }
 }
 
-/// Writes an output set, all files or none; returns how many were written.
+/// Longest line of an error message as printed, bytes. Values are quoted short where they are
+/// formatted (`bounds::short`); this bound holds for every message whatever produced it (a
+/// library's error that echoes an input whole, a path of 4 kB).
+pub const MAX_MESSAGE_LINE: usize = 1000;
+
+/// `message` with every line longer than [`MAX_MESSAGE_LINE`] cut in the middle, its start
+/// and end kept and the number of bytes left out said.
+pub fn bounded_message(message: &str) -> String {
+    let cut = |l: &str| -> String {
+        if l.len() <= MAX_MESSAGE_LINE {
+            return l.to_string();
+        }
+        let head = floor_boundary(l, MAX_MESSAGE_LINE * 3 / 4);
+        let tail = ceil_boundary(l, l.len() - MAX_MESSAGE_LINE / 5);
+        format!(
+            "{} … ({} bytes left out) … {}",
+            &l[..head],
+            tail - head,
+            &l[tail..]
+        )
+    };
+    message.lines().map(cut).collect::<Vec<_>>().join("\n")
+}
+
+fn floor_boundary(s: &str, mut i: usize) -> usize {
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+fn ceil_boundary(s: &str, mut i: usize) -> usize {
+    while !s.is_char_boundary(i) {
+        i += 1;
+    }
+    i
+}
+
+/// Writes an output set, all files or none; returns how many were written. A set that would
+/// replace a file this run read is refused before anything is written.
 ///
 /// # Errors
 ///
 /// The first file that cannot be written; nothing was changed then (files written before it
 /// are removed, files replaced before it restored).
-pub fn commit(out: Outputs) -> Result<usize, AppError> {
+pub fn commit(mut out: Outputs) -> Result<usize, AppError> {
+    for input in crate::bounds::inputs_read() {
+        out.reads(input);
+    }
     out.commit().map(|v| v.len()).map_err(|(p, e)| {
         AppError(format!(
             "{}: cannot write: {e} (nothing was written; files that existed are unchanged)",
@@ -73,5 +115,30 @@ pub fn write_stdout(args: fmt::Arguments<'_>) -> Result<(), AppError> {
             Ok(())
         }
         Err(e) => Err(AppError(format!("stdout: cannot write: {e}"))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_lines_are_cut_short_ones_kept() {
+        assert_eq!(bounded_message("a: b\nc"), "a: b\nc");
+        let long = format!("line 3: {} is not a number", "7".repeat(10_000_000));
+        let m = bounded_message(&format!("head\n{long}"));
+        let lines: Vec<&str> = m.lines().collect();
+        assert_eq!(lines[0], "head");
+        assert!(
+            lines[1].len() <= MAX_MESSAGE_LINE + 60,
+            "{}",
+            lines[1].len()
+        );
+        assert!(lines[1].starts_with("line 3: 777"));
+        assert!(lines[1].ends_with("is not a number"));
+        assert!(lines[1].contains("bytes left out"));
+        // Multi-byte characters are never split.
+        let wide = "µ".repeat(5000);
+        assert!(bounded_message(&wide).contains("bytes left out"));
     }
 }

@@ -7,7 +7,7 @@ fn main() -> ExitCode {
     match hvvt::app::run() {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("hvvt: {e}");
+            eprintln!("hvvt: {}", hvvt::error::bounded_message(&e.to_string()));
             ExitCode::from(hvvt::app::EXIT_ERROR)
         }
     }

@@ -407,6 +407,7 @@ pub struct WorkingSpec {
     #[serde(default = "default_transfer")]
     pub transfer: String,
     pub ramp: Option<f64>,
+    #[serde(default, deserialize_with = "crate::bounds::xy_list_opt")]
     pub table: Option<Vec<[f64; 2]>>,
     #[serde(default = "default_working_intervals")]
     pub intervals: usize,
@@ -526,6 +527,15 @@ fn line_col(src: &str, offset: usize) -> (usize, usize) {
     let line = before.matches('\n').count() + 1;
     let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, col)
+}
+
+/// `field`, then each field enclosing it: `a.b[2].c`, `a.b[2]`, `a.b`, `a`.
+fn enclosing(field: &str) -> impl Iterator<Item = &str> {
+    std::iter::successors(Some(field), |f| {
+        f.rfind(['.', '['])
+            .map(|k| &f[..k])
+            .filter(|p| !p.is_empty())
+    })
 }
 
 impl Loaded {
@@ -654,10 +664,13 @@ impl Loaded {
         Loaded::parse(path, source)
     }
 
-    /// `file:line:column: ` of a dotted field path (`cam.lift.segments[2].duration`), or
-    /// `file: ` when the text does not have it.
+    /// `file:line:column: ` of a dotted field path (`cam.lift.segments[2].duration`); where
+    /// the text does not have the field itself (a default, a key written another way) the
+    /// nearest enclosing field or table it has; `file: ` when it has none of them.
     pub fn locate(&self, field: &str) -> String {
-        let at = locate_span(&self.source, field).map(|o| line_col(&self.source, o));
+        let at = enclosing(field)
+            .find_map(|f| locate_span(&self.source, f))
+            .map(|o| line_col(&self.source, o));
         match at {
             Some((l, c)) => format!("{}:{l}:{c}", self.path.display()),
             None => self.path.display().to_string(),
@@ -1268,5 +1281,24 @@ mod tests {
         let o = locate_span(SRC, "cam.lift.segments[0].duration").unwrap();
         assert_eq!(line_col(SRC, o), (6, 48));
         assert!(locate_span(SRC, "eccentric.center").is_none());
+    }
+
+    #[test]
+    fn a_field_the_text_lacks_is_located_at_what_encloses_it() {
+        let e: Vec<&str> = enclosing("loads.valve.spring.table[3].force").collect();
+        assert_eq!(
+            e,
+            [
+                "loads.valve.spring.table[3].force",
+                "loads.valve.spring.table[3]",
+                "loads.valve.spring.table",
+                "loads.valve.spring",
+                "loads.valve",
+                "loads"
+            ]
+        );
+        // `cam.lift.segments[0].shape` is not written: the segment it would belong to is.
+        let at = enclosing("cam.lift.segments[0].shape").find_map(|f| locate_span(SRC, f));
+        assert_eq!(at.map(|o| line_col(SRC, o).0), Some(6));
     }
 }

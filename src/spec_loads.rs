@@ -41,8 +41,10 @@ pub struct LoadsSpec {
     pub materials: MaterialsSpec,
     pub friction: Option<FrictionSpec>,
     /// Gravity in the head frame, m/s², e.g. `[0, -9.81]`.
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub gravity: Option<[f64; 2]>,
     /// Operating speed range `[from, to]`, cam rpm (engine rpm = 2 × cam rpm).
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub speed: [f64; 2],
     /// Step over the speed range, cam rpm.
     pub speed_step: Option<f64>,
@@ -71,6 +73,7 @@ pub struct ValveLoadsSpec {
 pub struct ValveSpringSpec {
     pub preload: Option<f64>,
     pub rate: Option<f64>,
+    #[serde(default, deserialize_with = "crate::bounds::xy_list_opt")]
     pub table: Option<Vec<[f64; 2]>>,
 }
 
@@ -78,6 +81,7 @@ pub struct ValveSpringSpec {
 #[serde(deny_unknown_fields)]
 pub struct BodySpec {
     pub mass: f64,
+    #[serde(deserialize_with = "crate::bounds::xy")]
     pub centroid: [f64; 2],
     pub inertia: f64,
 }
@@ -88,7 +92,9 @@ pub struct BodySpec {
 #[serde(deny_unknown_fields)]
 pub struct LeverSpringSpec {
     pub kind: Option<String>,
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub lever_point: Option<[f64; 2]>,
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub head_point: Option<[f64; 2]>,
     pub preload: f64,
     pub rate: f64,
@@ -178,11 +184,23 @@ impl ResolvedLoads {
     }
 }
 
-/// The speeds `from..=to` in steps of `step`, the last one `to` exactly.
+/// Fastest cam speed any speed field or `--rpm` takes, rpm (60 000 engine rpm): beyond it a
+/// valve train is no longer a valve train, and the ω² forces of a speed like 1e160 rpm overflow
+/// to inf and NaN (`loads --rpm 1e160` printed them with exit 0).
+pub const MAX_CAM_RPM: f64 = 30_000.0;
+
+/// The speeds `from..=to` in steps of `step`, the last one `to` exactly, every one within
+/// [0, [`MAX_CAM_RPM`]].
 pub fn speed_range(from: f64, to: f64, step: f64) -> Result<Vec<f64>, String> {
     if !(from.is_finite() && to.is_finite() && from >= 0.0 && to >= from) {
         return Err(format!(
             "[{from}, {to}] must be a finite range [from, to] of cam rpm with 0 ≤ from ≤ to"
+        ));
+    }
+    if to > MAX_CAM_RPM {
+        return Err(format!(
+            "{to:?} rpm: cam speeds are at most {MAX_CAM_RPM} rpm ({} engine rpm)",
+            2.0 * MAX_CAM_RPM
         ));
     }
     if !(step.is_finite() && step > 0.0) {
@@ -259,10 +277,12 @@ impl Loaded {
             }
         }
         let required = lim.speed.unwrap_or(l.speed[1]);
-        if !(required.is_finite() && required > 0.0) {
+        if !(required.is_finite() && required > 0.0 && required <= MAX_CAM_RPM) {
             return Err(self.error(
                 "loads.limits.speed",
-                format!("must be a positive cam speed in rpm, got {required}"),
+                format!(
+                    "must be a positive cam speed of at most {MAX_CAM_RPM} rpm, got {required}"
+                ),
             ));
         }
         Ok(Some(ResolvedLoads {
@@ -456,6 +476,9 @@ mod tests {
         );
         assert!(speed_range(900.0, 500.0, 100.0).is_err());
         assert!(speed_range(0.0, 500.0, 0.0).is_err());
+        assert!(speed_range(1e160, 1e160, 1.0).is_err());
+        assert!(speed_range(0.0, MAX_CAM_RPM, 1000.0).is_ok());
+        assert!(speed_range(0.0, MAX_CAM_RPM * 1.0001, 1000.0).is_err());
         // Seed 33, case 541: a vanishing step, an infinite count (it overflowed in debug).
         let e = speed_range(500.0, 2500.0, 1e-308).unwrap_err();
         assert!(e.contains("more than 1001 speeds"), "{e}");

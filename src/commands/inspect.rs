@@ -21,8 +21,8 @@ use std::process::ExitCode;
 
 /// Spacing of the points taken along a DXF contour, mm.
 const DXF_SPACING: f64 = 0.005;
-/// Most points taken from one part.
-const MAX_POINTS: usize = 200_000;
+/// Most points taken from one part: the CMM file's own bound, one number for both forms.
+use hvvt_export::shop::MAX_POINTS;
 /// Samples of the nominal contour and of the rebuilt pitch curve per revolution (0.01°).
 const SAMPLES: usize = 36_000;
 /// Registration tolerance, mm.

@@ -161,8 +161,9 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         lim.wire_radius + lim.spark_gap,
         if ev.design.working.corner > 1e-9 {
             format!(
-                " The working curve has a {:.3}° corner at the transition from the zero-lift arc to the lift area (linear transfer law).",
-                ev.design.working.corner.to_degrees()
+                " The working curve has a {:.3}° corner at the transition from the zero-lift arc to the lift area ({} transfer law).",
+                ev.design.working.corner.to_degrees(),
+                ev.design.layout.transfer.name()
             )
         } else {
             String::new()

@@ -65,8 +65,10 @@ impl DxfEntity {
         })?;
         parse_number(v).ok_or_else(|| {
             ExportError::InvalidArgument(format!(
-                "line {}: {} group {code} {v:?} is not a finite number",
-                self.line, self.kind
+                "line {}: {} group {code} {:?} is not a finite number",
+                self.line,
+                self.kind,
+                crate::quote::short(v)
             ))
         })
     }
@@ -198,7 +200,7 @@ pub fn entities(text: &str) -> Result<Vec<DxfEntity>, ExportError> {
         let code: i32 = pair[0].trim().parse().map_err(|_| {
             ExportError::InvalidArgument(format!(
                 "line {line}: {:?} is not a DXF group code (an ASCII DXF alternates code and value lines)",
-                pair[0].trim()
+                crate::quote::short(pair[0].trim())
             ))
         })?;
         let value = pair[1].trim();

@@ -16,6 +16,7 @@ pub mod loads;
 pub use error::ExportError;
 pub mod part;
 pub mod plot;
+pub mod quote;
 pub mod report;
 pub mod shop;
 pub mod summary;

@@ -13,6 +13,10 @@ use hvvt_kinematics::measured::{MeasuredComparison, MeasuredLift};
 /// Most data rows read from a measured-lift or points file.
 pub const MAX_ROWS: usize = 100_000;
 
+/// Most points of a CMM point file (docs/spec.md "Bounds": 200 000 a part; registration and
+/// rebuild are linear in the points). It was the measured lift's row bound, 100 000.
+pub const MAX_POINTS: usize = 200_000;
+
 /// What the angle column holds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AngleUnit {
@@ -180,9 +184,10 @@ pub fn read_measured(text: &str, cols: &MeasuredColumns) -> Result<MeasuredLift,
                 .filter(|x| x.is_finite())
                 .ok_or_else(|| {
                     bad(format!(
-                        "line {}: {}: {v:?} is not a finite number",
+                        "line {}: {}: {:?} is not a finite number",
                         i + 1,
-                        names[k]
+                        names[k],
+                        crate::quote::short(v)
                     ))
                 })
         };
@@ -222,14 +227,15 @@ pub fn read_points(text: &str) -> Result<Vec<Point>, ExportError> {
             _ if out.is_empty() && i == 0 => {} // a header row
             _ => {
                 return Err(ExportError::InvalidArgument(format!(
-                    "line {}: {l:?} is not two finite numbers x, y (mm)",
-                    i + 1
+                    "line {}: {:?} is not two finite numbers x, y (mm)",
+                    i + 1,
+                    crate::quote::short(l)
                 )))
             }
         }
-        if out.len() > MAX_ROWS {
+        if out.len() > MAX_POINTS {
             return Err(ExportError::InvalidArgument(format!(
-                "line {}: more than {MAX_ROWS} points",
+                "line {}: more than {MAX_POINTS} points",
                 i + 1
             )));
         }

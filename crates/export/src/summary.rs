@@ -313,8 +313,9 @@ pub fn synthesis_notes(design: &Design) -> Vec<String> {
     }
     if design.working.corner > 1e-9 {
         lines.push(format!(
-            "note: the working curve has a {:.3}° corner at the transition point (linear transfer law; set working_curve.transfer = \"ramp\" to blend it)",
-            design.working.corner.to_degrees()
+            "note: the working curve has a {:.3}° corner at the transition point ({} transfer law; set working_curve.transfer = \"ramp\" to blend it)",
+            design.working.corner.to_degrees(),
+            design.layout.transfer.name()
         ));
     }
     for p in [&design.cam, &design.eccentric] {

@@ -74,6 +74,23 @@ pub(crate) fn not_a_number(v: f64) -> &'static str {
 #[derive(Debug, Default)]
 pub struct Outputs {
     files: Vec<(PathBuf, Vec<u8>)>,
+    /// The files the run read: none of them may be a target (see [`Outputs::reads`]).
+    inputs: Vec<PathBuf>,
+}
+
+/// Whether `a` and `b` name one existing file (the same inode, so a hard link or a path
+/// through a symbolic link counts).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        #[cfg(unix)]
+        (Ok(x), Ok(y)) => {
+            use std::os::unix::fs::MetadataExt;
+            x.dev() == y.dev() && x.ino() == y.ino()
+        }
+        #[cfg(not(unix))]
+        (Ok(_), Ok(_)) => std::fs::canonicalize(a).ok() == std::fs::canonicalize(b).ok(),
+        _ => false,
+    }
 }
 
 /// A file staged beside its target: its temporary path, and the backup of the file it
@@ -123,6 +140,12 @@ impl Outputs {
         self.files.push((path.into(), contents.into()));
     }
 
+    /// Declares a file the run read: committing a set with that file among its targets is
+    /// refused before anything is written (`loads X/loads.json -o X` replaced its own input).
+    pub fn reads(&mut self, path: impl Into<PathBuf>) {
+        self.inputs.push(path.into());
+    }
+
     /// The paths in the set.
     pub fn paths(&self) -> impl Iterator<Item = &Path> {
         self.files.iter().map(|(p, _)| p.as_path())
@@ -150,7 +173,9 @@ impl Outputs {
     ///    (or removed when it did not exist), the staged files and the created directories are
     ///    removed. On success the backups are removed.
     ///
-    /// Two files of the set with the same path are refused before anything is written.
+    /// Two files of the set with the same path, a target that is not a regular file, and a
+    /// target that is one of the run's inputs ([`Outputs::reads`]) are refused before anything
+    /// is written.
     ///
     /// # Errors
     ///
@@ -185,6 +210,21 @@ impl Outputs {
                         ),
                     ));
                 }
+            }
+        }
+        for (p, _) in &self.files {
+            if let Some(input) = self.inputs.iter().find(|i| same_file(p, i)) {
+                return Err((
+                    p.clone(),
+                    io::Error::new(
+                        io::ErrorKind::InvalidInput,
+                        format!(
+                            "is this run's input {}: writing the outputs here would replace \
+                             it; give an output directory or file that holds none of the inputs",
+                            input.display()
+                        ),
+                    ),
+                ));
             }
         }
         let mut created_dirs: Vec<PathBuf> = Vec::new();
@@ -361,6 +401,30 @@ mod tests {
             .file_type()
             .is_socket());
         assert_eq!(listing(dir.path()), ["out.html"]);
+    }
+
+    #[test]
+    fn an_input_among_the_targets_is_refused_and_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("loads.json");
+        std::fs::write(&input, "the input\n").unwrap();
+        // Reached through another path (a symbolic link to the directory): still one file.
+        let link = dir.path().join("via");
+        std::os::unix::fs::symlink(dir.path(), &link).unwrap();
+        let mut o = Outputs::new();
+        o.reads(&input);
+        o.add(dir.path().join("a.csv"), "x\n");
+        o.add(link.join("loads.json"), "{}");
+        let (path, e) = o.commit().unwrap_err();
+        assert_eq!(path, link.join("loads.json"));
+        assert!(e.to_string().contains("is this run's input"), "{e}");
+        assert_eq!(std::fs::read_to_string(&input).unwrap(), "the input\n");
+        assert_eq!(listing(dir.path()), ["loads.json", "via"]);
+        // An input that is not a target does not stop the set.
+        let mut o = Outputs::new();
+        o.reads(&input);
+        o.add(dir.path().join("b.csv"), "y\n");
+        assert!(o.commit().is_ok());
     }
 
     fn listing(dir: &Path) -> Vec<String> {
