@@ -2,7 +2,7 @@
 //! SVG) into a directory, all files or none.
 //!
 //!     cargo run --example export_dxf [SPEC] [DIR]
-//!     (defaults: profiles/opening-duration.toml, a new temporary directory)
+//!     (defaults: profiles/opening-duration.toml, a temporary directory removed at the end)
 
 use hvvt::spec::Loaded;
 use hvvt_export::design_files::{drawings, DrawingSettings};
@@ -17,10 +17,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         || PathBuf::from("profiles/opening-duration.toml"),
         PathBuf::from,
     );
-    let dir = match args.next() {
-        Some(d) => PathBuf::from(d),
-        None => tempfile::tempdir()?.keep(),
-    };
+    // Without DIR the files go into a temporary directory removed when the example ends
+    // (nothing left behind); give DIR to keep them.
+    let scratch = tempfile::tempdir()?;
+    let dir = args
+        .next()
+        .map_or_else(|| scratch.path().to_path_buf(), PathBuf::from);
     let loaded = Loaded::read(&spec)?;
     let design = loaded.synthesize()?;
     let settings = DrawingSettings {
@@ -50,6 +52,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let written = out
         .commit()
         .map_err(|(p, e)| format!("{}: {e}", p.display()))?;
-    println!("wrote {} files to {}", written.len(), dir.display());
+    println!("wrote {} files to {}:", written.len(), dir.display());
+    for p in &written {
+        let bytes = std::fs::metadata(p)?.len();
+        println!(
+            "  {:<24} {bytes:>9} bytes",
+            p.file_name().unwrap_or_default().to_string_lossy()
+        );
+    }
     Ok(())
 }

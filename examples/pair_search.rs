@@ -34,11 +34,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let found = problem.optimise(problem.start(), &options, &mut |_| {})?;
     let best = &found.best;
     println!(
-        "{} evaluations in {:.1} s; objective {:?} mm/rad² (closing acceleration, phase); feasible: {}",
+        "{} evaluations in {:.1} s; {}; feasible: {}",
         found.evaluations,
         found.elapsed.as_secs_f64(),
-        best.objective,
-        best.feasible()
+        match best.objective {
+            Some((acc, phase)) => {
+                format!("closing acceleration {acc:.2} mm/rad² at its worst, phase {phase}°")
+            }
+            None => "no closing acceleration: no phase reaches the lift floor".to_string(),
+        },
+        if best.feasible() { "yes" } else { "no" }
     );
     for r in best.active(0.02) {
         println!(

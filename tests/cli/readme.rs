@@ -639,6 +639,8 @@ fn strategy_table_quotes_what_simulate_measures() {
         .collect();
     assert!(rows.len() >= 8, "the table has a row per profile: {rows:?}");
     let mut errors = Vec::new();
+    // simulate writes its lift tables; into a temporary directory, never the checkout's out/.
+    let scratch = tempfile::tempdir().unwrap();
     for row in rows {
         let file = row
             .trim_start_matches("| `")
@@ -647,7 +649,13 @@ fn strategy_table_quotes_what_simulate_measures() {
             .unwrap()
             .to_string();
         let measured = row.trim_end_matches('|').rsplit('|').next().unwrap().trim();
-        let o = crate::hvvt(&["simulate", root().join(&file).to_str().unwrap(), "--json"]);
+        let o = crate::hvvt(&[
+            "simulate",
+            root().join(&file).to_str().unwrap(),
+            "--json",
+            "-o",
+            scratch.path().to_str().unwrap(),
+        ]);
         assert!(
             o.status.success(),
             "{file}: {}",

@@ -733,8 +733,12 @@ mod tests {
                 script.display()
             );
             assert!(std::env::var_os("CI").is_none(), "CI is set: {msg}");
-            use std::io::Write as _;
-            let _ = writeln!(std::io::stderr(), "note: {msg}");
+            // Once per test binary, not once per drawing tested.
+            static SAID: std::sync::Once = std::sync::Once::new();
+            SAID.call_once(|| {
+                use std::io::Write as _;
+                let _ = writeln!(std::io::stderr(), "note: {msg}");
+            });
             return None;
         }
         let out = Command::new(&py)
