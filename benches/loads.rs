@@ -1,4 +1,4 @@
-//! Speed of the kinetostatic solve (DESIGN §10) on the reference design: the loads of one
+//! Speed of the kinetostatic solve (docs/loads.md) on the reference design: the loads of one
 //! position on top of the kinematic solve, a whole revolution, and a loads sweep of 16 phases ×
 //! 10 speeds at 0.1° (one kinematic and one force solve per position; the speeds come from the
 //! ω² split).

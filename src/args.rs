@@ -71,7 +71,7 @@ pub enum Command {
         #[arg(long, allow_hyphen_values = true)]
         point_spacing: Option<f64>,
     },
-    /// Loads (DESIGN §10, the spec's [loads]): contact forces, Hertz stress, drive torques and
+    /// Loads (docs/loads.md, the spec's [loads]): contact forces, Hertz stress, drive torques and
     /// the limit speed at each phase and cam speed; a summary per phase and speed, one CSV per
     /// run (cam angle; every force, stress and torque).
     Loads {

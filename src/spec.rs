@@ -59,7 +59,7 @@ pub struct Spec {
     /// `[engine]`: where this camshaft sits in the engine cycle.
     #[serde(default)]
     pub engine: Option<EngineSpec>,
-    /// `[loads]` (DESIGN §10), in `spec_loads`.
+    /// `[loads]` (docs/loads.md), in `spec_loads`.
     #[serde(default)]
     pub loads: Option<crate::spec_loads::LoadsSpec>,
     /// `[dynamics]` (docs/dynamics.md), in `spec_dynamics`.
@@ -78,7 +78,7 @@ pub struct LimitsSpec {
     /// Smallest (most negative) valve acceleration allowed, mm/rad². Default −26, the limit the
     /// paper carries over from UniValve (valve-spring force).
     pub acc_min: f64,
-    /// Largest |jerk| allowed, mm/rad³. Default 1000: the motion laws of DESIGN §7 at 9 mm
+    /// Largest |jerk| allowed, mm/rad³. Default 1000: the motion laws of docs/conventions.md: Motion laws at 9 mm
     /// stay below 500 down to 60° flanks (4-5-6-7: 411; the reference's 93°: 110); a step in
     /// acceleration, velocity or lift shows at the 0.1° step as a spike above it (a closing
     /// that overlaps the other disk's flank by 13° leaves a 2 mm/rad² step: 1177).
@@ -86,7 +86,7 @@ pub struct LimitsSpec {
     /// Largest valve lift allowed outside the intended event, mm. Default 0.01.
     pub unwanted_lift: f64,
     /// Extra margin on the undercut check, mm: a convex pitch radius of curvature must be at
-    /// least roller radius + margin. Default 0 (the undercut limit itself; DESIGN §8 gives
+    /// least roller radius + margin. Default 0 (the undercut limit itself; docs/conventions.md: Geometry gives
     /// 2–3 × the roller radius as a rule of thumb).
     pub undercut_margin: f64,
     /// EDM wire radius, mm. Default 0.125 (0.25 mm wire).

@@ -1,4 +1,4 @@
-//! The `[loads]` section of the spec (DESIGN §10): masses, springs, contact widths, materials,
+//! The `[loads]` section of the spec (docs/loads.md): masses, springs, contact widths, materials,
 //! friction, gravity, the operating speed range and the load limits; raw fields, their
 //! validation with located errors, and their conversion into the library's [`LoadsInput`] and
 //! [`LoadLimits`].

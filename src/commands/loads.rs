@@ -1,4 +1,4 @@
-//! `hvvt loads`: the kinetostatics of DESIGN §10 at every phase and speed asked for — a summary
+//! `hvvt loads`: the kinetostatics of docs/loads.md at every phase and speed asked for — a summary
 //! per phase and speed, and one CSV per run (cam angle; every force, stress and torque).
 
 use crate::error::{commit, AppError};

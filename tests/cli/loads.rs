@@ -120,7 +120,7 @@ fn loads_json_has_every_figure() {
         assert!(r["torque"][s]["mean"].is_number(), "{s}");
         assert!(r["torque"][s]["max"]["at_deg"].is_number(), "{s}");
     }
-    // Friction is the only mean drive torque (the frictionless mean vanishes, DESIGN §10).
+    // Friction is the only mean drive torque (the frictionless mean vanishes, docs/loads.md).
     let fr = r["torque"]["total"]["mean"].as_f64().unwrap();
     assert!(fr > 0.1 && fr < 0.3, "{fr}");
     assert!(r["separation"].is_null());

@@ -492,7 +492,7 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
     })
 }
 
-/// The loads section (DESIGN §10): forces, Hertz stress and torques against cam angle at the
+/// The loads section (docs/loads.md): forces, Hertz stress and torques against cam angle at the
 /// middle phase and the top speed of the range, and (the bench's Figure 20b) the mean and peak
 /// drive torque against phase at that speed.
 fn loads_section(

@@ -1,4 +1,4 @@
-//! A small DXF writer for part drawings sent to a wire-EDM shop (DESIGN §9).
+//! A small DXF writer for part drawings sent to a wire-EDM shop (docs/conventions.md: Drawings).
 //!
 //! Two flavours:
 //! - **R12** (`AC1009`, the default): HEADER, TABLES (LTYPE, LAYER, STYLE), an empty BLOCKS

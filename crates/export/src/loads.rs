@@ -1,4 +1,4 @@
-//! Loads (DESIGN §10) as text, CSV and JSON: the summary `hvvt loads` prints per phase and
+//! Loads (docs/loads.md) as text, CSV and JSON: the summary `hvvt loads` prints per phase and
 //! speed, the per-run table (cam angle; every force, stress and torque), the JSON document,
 //! and the drive-torque comparison of `hvvt compare`.
 

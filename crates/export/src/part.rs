@@ -1,4 +1,4 @@
-//! Part drawings for the wire-EDM shop, built from fitted geometry (DESIGN §9): the cam (or
+//! Part drawings for the wire-EDM shop, built from fitted geometry (docs/conventions.md: Drawings): the cam (or
 //! eccentric) disc with its bore and DIN 6885 hub keyway, and the intermediate lever with its
 //! working curve and axle bores.
 //!
@@ -148,7 +148,7 @@ const fn row(over: f64, up_to: f64, b: f64, h: f64, t1: f64, t2: f64) -> Din6885
 /// whole table of shaft diameters (over 6 up to 500 mm): width `b`, height `h`, shaft depth
 /// `t1` and hub depth `t2` with back clearance, all mm. Each range is "über … bis …": the lower
 /// bound exclusive, the upper inclusive, so a 17 mm shaft takes 5 × 2.3 and a 22 mm shaft
-/// 6 × 2.8 (DESIGN §9). The table starts above 6 mm: a 6 mm shaft is not covered.
+/// 6 × 2.8 (docs/conventions.md: Drawings). The table starts above 6 mm: a 6 mm shaft is not covered.
 pub const DIN6885_1: [Din6885Row; 26] = [
     row(6.0, 8.0, 2.0, 2.0, 1.2, 1.0),
     row(8.0, 10.0, 3.0, 3.0, 1.8, 1.4),
@@ -186,7 +186,7 @@ pub fn din6885_row(d: f64) -> Option<&'static Din6885Row> {
 
 /// DIN 6885-1 hub keyway `(width b, hub depth t2)`, mm, for a shaft (bore) of `d` mm, from
 /// [`DIN6885_1`]: e.g. over 12 up to 17 mm 5 × 2.3; over 17 up to 22 mm 6 × 2.8; over 22 up to
-/// 30 mm 8 × 3.3 (DESIGN §9).
+/// 30 mm 8 × 3.3 (docs/conventions.md: Drawings).
 ///
 /// # Errors
 ///
@@ -1050,7 +1050,7 @@ mod tests {
 
     #[test]
     fn din_table() {
-        // DESIGN §9's three rows, with the standard's "over … up to and including" bounds.
+        // docs/conventions.md: Drawings's three rows, with the standard's "over … up to and including" bounds.
         assert_eq!(din6885_hub_keyway(17.0).ok(), Some((5.0, 2.3)));
         assert_eq!(din6885_hub_keyway(12.001).ok(), Some((5.0, 2.3)));
         assert_eq!(din6885_hub_keyway(17.001).ok(), Some((6.0, 2.8)));

@@ -30,8 +30,8 @@ pub trait ParamCurve {
     }
 
     /// The point at signed distance `d` along the left normal: the offset curve, and also the
-    /// envelope branch of the family of circles of radius `|d|` centred on the curve (DESIGN
-    /// §8). The offset is regular where `1 − d·κ > 0`; it has a cusp where `d·κ = 1`.
+    /// envelope branch of the family of circles of radius `|d|` centred on the curve (docs/conventions.md,
+    /// Geometry). The offset is regular where `1 − d·κ > 0`; it has a cusp where `d·κ = 1`.
     fn offset_point(&self, t: f64, d: f64) -> Point {
         self.eval(t) + self.left_normal(t) * d
     }

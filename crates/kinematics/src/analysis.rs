@@ -1,4 +1,4 @@
-//! Kinematic analyses of a synthesised mechanism (DESIGN §4, §8): radius of curvature along
+//! Kinematic analyses of a synthesised mechanism (docs/conventions.md: Simulation, Geometry): radius of curvature along
 //! the cam, eccentric and working curve, pressure angles at the three roller contacts, and
 //! phase sweeps that collect them over a revolution.
 //!
@@ -8,10 +8,10 @@
 //!   curvature lies inside the part's material (a disk's outer contour bulging outward, the
 //!   lever's working curve bulging toward the rocker roller). The roller rolls on the material's
 //!   outside, so the pitch curve (the roller-centre path) has radius ρ_pitch and the contour
-//!   ρ_contour = ρ_pitch − r (DESIGN §8). Undercut: 0 < ρ_pitch < r. A concave contour has
+//!   ρ_contour = ρ_pitch − r (docs/conventions.md: Geometry). Undercut: 0 < ρ_pitch < r. A concave contour has
 //!   |ρ_contour| = |ρ_pitch| + r; the EDM wire must fit into it.
 //! - *Pressure angle*: the angle, in [0°, 90°], between the contact normal (the pitch-curve
-//!   normal at the roller centre) and the direction the roller centre can move (DESIGN §8).
+//!   normal at the roller centre) and the direction the roller centre can move (docs/conventions.md: Geometry).
 //!   Cam roller P1: the tangent of the guide circle at P1 (P1 is the guide point G). Eccentric
 //!   roller P2: the tangent of P2's circle about P1 on the lever. Rocker roller P3: the tangent of
 //!   P3's circle about the rocker pivot A, against the working-curve normal (radial from G on
@@ -121,7 +121,7 @@ fn accumulate(samples: &mut [CurvatureSample]) {
 /// # Tolerance
 ///
 /// The curvature comes from the periodic C2 spline ρ(ψ) through the pitch points and the polar
-/// formula of DESIGN §8; its error is O(h²) in the knot spacing (about 1e-6 relative at 0.05°
+/// formula of docs/conventions.md: Geometry; its error is O(h²) in the knot spacing (about 1e-6 relative at 0.05°
 /// for smooth curves, see the tests).
 pub fn disk_curvature(profile: &DiskProfile) -> ContourCurvature {
     let r = profile.roller_radius;

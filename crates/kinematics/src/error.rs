@@ -40,7 +40,7 @@ pub enum KinematicsError {
         /// The synthesis error.
         source: SynthesisError,
     },
-    /// A loads input (DESIGN §10) is out of range.
+    /// A loads input (docs/loads.md) is out of range.
     Loads {
         /// The field, as a dotted path from the loads input, e.g. `loads.valve.valve_mass`.
         field: String,

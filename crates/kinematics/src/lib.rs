@@ -1,4 +1,4 @@
-//! Kinematic simulation of an HVVT valve train (DESIGN §4): the forward contact solve — lever
+//! Kinematic simulation of an HVVT valve train (docs/conventions.md: Simulation): the forward contact solve — lever
 //! pose and rocker angle from cam angle and phase — with continuation, and runs over a whole
 //! revolution with valve lift, velocity, acceleration and jerk, duration, acceleration extremes
 //! and zero-lift integrity.

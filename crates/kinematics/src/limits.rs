@@ -19,7 +19,7 @@
 //! | `limit_speed` | the design's limit speed (smallest over contacts and phases) | value ≥ required speed |
 //! | `coil_bind` | installed length − maximum lift − coil-bind length of the valve spring | value ≥ 0 |
 //!
-//! The load rows (DESIGN §10) are added by [`Evaluation::add_loads`] when the spec has loads.
+//! The load rows (docs/loads.md) are added by [`Evaluation::add_loads`] when the spec has loads.
 //!
 //! Margin is the distance to the limit, positive when the limit holds.
 
@@ -40,7 +40,7 @@ pub struct Limits {
     /// Smallest (most negative) valve acceleration allowed, mm/rad². Default −26, the limit the
     /// paper carries over from UniValve (valve-spring force).
     pub acc_min: f64,
-    /// Largest |jerk| allowed, mm/rad³. Default 1000: the motion laws of DESIGN §7 at 9 mm
+    /// Largest |jerk| allowed, mm/rad³. Default 1000: the motion laws of docs/conventions.md: Motion laws at 9 mm
     /// stay below 500 down to 60° flanks (4-5-6-7: 411; the reference's 93°: 110); a step in
     /// acceleration, velocity or lift shows at the 0.1° step as a spike above it (a closing
     /// that overlaps the other disk's flank by 13° leaves a 2 mm/rad² step: 1177).
@@ -48,7 +48,7 @@ pub struct Limits {
     /// Largest valve lift allowed outside the intended event, mm. Default 0.01.
     pub unwanted_lift: f64,
     /// Extra margin on the undercut check, mm: a convex pitch radius of curvature must be at
-    /// least roller radius + margin. Default 0 (the undercut limit itself; DESIGN §8 gives
+    /// least roller radius + margin. Default 0 (the undercut limit itself; docs/conventions.md: Geometry gives
     /// 2–3 × the roller radius as a rule of thumb).
     pub undercut_margin: f64,
     /// EDM wire radius, mm. Default 0.125 (0.25 mm wire).
@@ -173,7 +173,7 @@ pub struct Evaluation {
     pub dynamics: Option<crate::dynamics::DynamicsFamily>,
 }
 
-/// The load limits of `hvvt check` (DESIGN §10); the smallest contact force is the loads
+/// The load limits of `hvvt check` (docs/loads.md); the smallest contact force is the loads
 /// input's margin.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadLimits {

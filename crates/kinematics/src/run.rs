@@ -84,7 +84,7 @@ impl Run {
     /// and acceleration with 5-point stencils, error O(h⁴), jerk with the 4-point stencil,
     /// O(h²)), and next to a seat, where a central stencil would reach across it, one-sided
     /// stencils of the same order over lifted samples only. At 0.1° the truncation error is
-    /// below 1e-6 of the peak for the motion laws of DESIGN §7; rounding adds about
+    /// below 1e-6 of the peak for the motion laws of docs/conventions.md: Motion laws; rounding adds about
     /// 1e-12 mm / h³ to the jerk.
     ///
     /// # Errors

@@ -1,7 +1,7 @@
 //! Engine timing: where this camshaft sits in the four-stroke cycle.
 //!
 //! Conventions: the crank turns twice per cam revolution in the sense the cam angle counts
-//! (crank angle = 2 × cam angle, DESIGN §2). Crank angles here are **relative to the
+//! (crank angle = 2 × cam angle, docs/conventions.md). Crank angles here are **relative to the
 //! gas-exchange TDC** (the TDC between the exhaust and the intake stroke), in degCA, positive
 //! after TDC (ATDC), wrapped to `[−360, 360)`:
 //!

@@ -1,6 +1,6 @@
 //! Phase windows of a design, found from the design itself: where the main event stays
 //! unchanged, where each other event runs from its full lift to zero, where unwanted lift
-//! appears (DESIGN §5.2: the second-event strategy).
+//! appears (docs/conventions.md: Strategies: the second-event strategy).
 //!
 //! Phases in degrees (θ_e = θ + φ), cam angles in degrees of the cam in its own sense.
 

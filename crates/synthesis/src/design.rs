@@ -45,7 +45,7 @@ pub struct Design {
 }
 
 impl Design {
-    /// Resolves the layout and synthesises working curve, cam and eccentric (DESIGN §3).
+    /// Resolves the layout and synthesises working curve, cam and eccentric (docs/conventions.md: Synthesis).
     ///
     /// # Errors
     ///

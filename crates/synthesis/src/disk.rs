@@ -1,4 +1,4 @@
-//! Cam and eccentric synthesis (DESIGN §3.3–3.4): pitch curves from the input lift curves, and
+//! Cam and eccentric synthesis (docs/conventions.md: Synthesis): pitch curves from the input lift curves, and
 //! the contours offset inward by the roller radius.
 
 use crate::{Guided, Layout, Sense, SynthesisError, WorkingCurve};
@@ -66,7 +66,7 @@ impl DiskProfile {
     }
 
     /// Signed radius of curvature of the contour at `psi`, mm (convex positive):
-    /// ρ_pitch − r (DESIGN §8).
+    /// ρ_pitch − r (docs/conventions.md: Geometry).
     pub fn contour_radius_of_curvature(&self, psi: f64) -> f64 {
         1.0 / self.pitch.curvature_at(psi) - self.roller_radius
     }
@@ -322,7 +322,7 @@ pub fn synthesize_eccentric(
     )
 }
 
-/// A static eccentric (the UniValve comparison system, DESIGN §5): a circle whose centre sits
+/// A static eccentric (the UniValve comparison system, docs/conventions.md: Strategies): a circle whose centre sits
 /// `offset` from the eccentric shaft centre, turned to a control angle instead of rotating with
 /// the cam. The eccentric roller P2 rides on the circle's pitch circle (radius `radius` plus the
 /// roller radius).

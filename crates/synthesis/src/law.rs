@@ -6,7 +6,7 @@
 //! acceleration and jerk are `Δ s′/β`, `Δ s″/β²` and `Δ s‴/β³`.
 //!
 //! The dimensionless coefficients of [`LawCoefficients`] are the closed forms of
-//! `../shared/DESIGN.md` §7 (there printed to 4–5 digits):
+//! docs/conventions.md (Motion laws) (there printed to 4–5 digits):
 //!
 //! | law | Cv | Ca (±) | Cj = max abs(s‴) |
 //! |---|---|---|---|
@@ -26,7 +26,7 @@
 //!
 //! # Why 6-7-8-9-10-11: flanks for the seating ramp
 //!
-//! The cam synthesis inverts the transfer law, `h1 = H1·T⁻¹(v/V_max)` (DESIGN §3.3), and the
+//! The cam synthesis inverts the transfer law, `h1 = H1·T⁻¹(v/V_max)` (docs/conventions.md: Synthesis), and the
 //! eccentric synthesis does the same along its own motion. The seating ramp
 //! ([`crate::Transfer::SeatingRamp`]) has `T(0) = T′(0) = T″(0) = 0`, `T‴(0) ≠ 0`: `T ≈ a·u³`
 //! near zero, and `T⁻¹(w) = (w/a)^(1/3)·(1 + c₁(w/a)^(1/3) + …)`. A flank that leaves zero lift
@@ -460,7 +460,7 @@ mod tests {
         }
     }
 
-    /// DESIGN.md §7 as printed: (Cv, Ca, Cj), each with half a unit of its last printed digit.
+    /// docs/conventions.md's table as printed: (Cv, Ca, Cj), each with half a unit of its last printed digit.
     fn design_table(law: &Law) -> Option<[(f64, f64); 3]> {
         match law {
             Law::Cycloidal => Some([(2.0, 0.0), (2.0 * PI, 0.0), (4.0 * PI * PI, 0.0)]),

@@ -1,4 +1,4 @@
-//! The resolved kinematic layout (DESIGN §2) and the closed-form positions of the mechanism
+//! The resolved kinematic layout (docs/conventions.md) and the closed-form positions of the mechanism
 //! along the synthesis motions.
 //!
 //! Every point is in the head frame in the reference configuration: both rollers on their
@@ -138,7 +138,7 @@ pub struct Layout {
     pub static_eccentric: Option<StaticEccentric>,
 }
 
-/// Everything a layout can be given; `None` fields are derived (DESIGN §3).
+/// Everything a layout can be given; `None` fields are derived (docs/conventions.md: Synthesis).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LayoutInput {
     /// Cam disk; `max_lift` is required.
@@ -1027,7 +1027,7 @@ impl Layout {
 
     /// The eccentric maximum lift H2 that puts the rocker roller at the same point of the
     /// working curve at both zero-lift corners, (h1 = 0, h2 = H2) and (h1 = H1, h2 = 0)
-    /// (DESIGN §3.2).
+    /// (docs/conventions.md: Synthesis).
     ///
     /// # Tolerance
     ///

@@ -3,7 +3,7 @@
 //! runs on, and the rocker contact on it.
 //!
 //! **Datum.** The lever frame is the frame the working curve is synthesised in: the head frame
-//! in the reference configuration (DESIGN §2), in which the lever's roller axles sit at P1 (= G,
+//! in the reference configuration (docs/conventions.md), in which the lever's roller axles sit at P1 (= G,
 //! the guide point) and P2 and the drawing `lever.dxf` is drawn. A lever as made is described
 //! by its working contour's normal deviation `d(t)` from the nominal one, as a function of the
 //! nominal contour's parameter `t` ([`WorkingDatum`]): `t ∈ [−1, 0]` the zero-lift arc about G

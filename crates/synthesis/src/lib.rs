@@ -6,7 +6,7 @@
 //! corners, and the cam and eccentric pitch curves and contours.
 //!
 //! Architecture invariant: no file formats and no I/O here; all quantities in mm and radians in
-//! the head frame of `../shared/DESIGN.md` §2.
+//! the head frame of docs/conventions.md.
 
 pub mod accel;
 mod design;

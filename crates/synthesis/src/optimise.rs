@@ -33,7 +33,7 @@
 //!
 //! # Pitch curvature (a documented first bound)
 //!
-//! The bound uses the *radial roller follower* model of DESIGN §8: pitch radius
+//! The bound uses the *radial roller follower* model of docs/conventions.md: Geometry: pitch radius
 //! `r(θ) = R_p0 + h(θ)` at polar angle θ, curvature `κ = (r² + 2r′² − r r″)/(r² + r′²)^{3/2}`, and
 //! requires `κ ≤ 1/ρ_min` everywhere (every convex pitch radius of curvature at least `ρ_min`;
 //! concave stretches are not limited here). The HVVT's cam roller travels along its guide, not
@@ -112,7 +112,7 @@ pub struct PitchCurvature {
     /// Pitch radius at zero lift, `R_p0` = base-circle radius + roller radius, mm.
     pub base_radius: f64,
     /// Smallest convex pitch radius of curvature allowed, mm (at least the roller radius: no
-    /// undercut; DESIGN §8's rule of thumb is 2–3 roller radii).
+    /// undercut; docs/conventions.md: Geometry's rule of thumb is 2–3 roller radii).
     pub min_radius: f64,
 }
 

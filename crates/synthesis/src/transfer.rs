@@ -1,4 +1,4 @@
-//! The working curve's transfer law `v = V_max · T(h1 / H1)` (DESIGN §3.1).
+//! The working curve's transfer law `v = V_max · T(h1 / H1)` (docs/conventions.md: Synthesis).
 //!
 //! `u = h1/H1` is the normalised cam lift along the synthesis motion (eccentric at maximum) and
 //! also the lift-area parameter of the working curve; `T(u)` the normalised valve lift there.
@@ -8,7 +8,7 @@
 //!
 //! # Which law, and why
 //!
-//! Where the eccentric *cuts* an event (the second event of DESIGN §5.2) the rocker roller
+//! Where the eccentric *cuts* an event (the second event of docs/conventions.md: Strategies) the rocker roller
 //! crosses back onto the zero-lift arc while the cam is not at full lift; the contact parameter
 //! then reaches 0 at a finite rate `u̇ = du/dθ`, and near seating the valve lift is
 //! `v ≈ V_max · T(u(θ))`. So the valve's acceleration at seating is `V_max · T″(0) · u̇²` and
@@ -21,7 +21,7 @@
 //!
 //! The price of `T″(0) = 0`: along the synthesis motion `h1 = H1·T⁻¹(v/V_max)`, and an input law
 //! that leaves zero lift as `v ∝ θ^p` gives a cam lift `h1 ∝ θ^(p/k)` for `T ∝ u^k`. The laws of
-//! DESIGN §7 start with `p = 3` (cycloidal, 3-4-5, modified sine and trapezoid) or `p = 4`
+//! docs/conventions.md: Motion laws start with `p = 3` (cycloidal, 3-4-5, modified sine and trapezoid) or `p = 4`
 //! (4-5-6-7, acceleration laws with zero end jerk), so with [`Transfer::SeatingRamp`] (`k = 3`) the
 //! cam lift starts as `θ^(4/3)`: tangent-continuous, but the pitch curve's curvature is
 //! unbounded at the flank start (the disk's spline smooths it over one synthesis step). The

@@ -1,4 +1,4 @@
-//! The working curve of the intermediate lever (DESIGN §3.1) and the rocker-roller contact on
+//! The working curve of the intermediate lever (docs/conventions.md: Synthesis) and the rocker-roller contact on
 //! it.
 //!
 //! The curve is handled through its *pitch curve*: the path of the rocker-roller centre in the

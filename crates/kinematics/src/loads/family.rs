@@ -98,7 +98,7 @@ pub struct TorquePoint {
     /// Cam speed, rpm.
     pub rpm: f64,
     /// Mean of |total drive torque| over the revolution, N·m: the drive effort the shafts see
-    /// (without friction the signed mean is zero, DESIGN §10).
+    /// (without friction the signed mean is zero, docs/loads.md).
     pub mean_abs: f64,
     /// Mean total drive torque over the revolution, N·m: the friction torque (0 without
     /// friction).

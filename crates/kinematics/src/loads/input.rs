@@ -1,5 +1,5 @@
 //! What the kinetostatics needs beyond the geometry: masses, springs, contact widths,
-//! materials, friction, gravity (DESIGN §10).
+//! materials, friction, gravity (docs/loads.md).
 //!
 //! Units: N, N/mm, kg, kg·mm², N·m (torques), MPa (moduli and stresses), mm. Points are head-frame
 //! coordinates in the reference configuration (both rollers on their base circles, valve

@@ -1,9 +1,9 @@
-//! Rigid kinetostatics of the valve train (DESIGN §10): at each position the valve, rocker and
+//! Rigid kinetostatics of the valve train (docs/loads.md): at each position the valve, rocker and
 //! lever equations solved in that order for the pad force, N3, N1, N2 and the guide reaction,
 //! with springs, inertia and gravity; drive torques of both shafts; Hertz stress at every line
 //! contact; the ω² split `N = N₀ + ω²·N₂` and the limit speed of each contact.
 //!
-//! Conventions (beyond DESIGN §2): forces in N, compressive-positive; torques in N·m, positive
+//! Conventions (beyond docs/conventions.md): forces in N, compressive-positive; torques in N·m, positive
 //! when the shaft must be driven in its own sense of rotation; stresses in MPa; speeds in cam
 //! rpm (engine rpm = 2 × cam rpm) or rad/s. Velocities and accelerations of every body follow
 //! from the exact θ-derivatives of [`Motion`] with `d/dt = ω·d/dθ`, `d²/dt² = ω²·d²/dθ²`.

@@ -1,4 +1,4 @@
-//! The force solve of DESIGN §10 (valve → rocker → lever), the ω² split, drive torques, Hertz
+//! The force solve of docs/loads.md (valve → rocker → lever), the ω² split, drive torques, Hertz
 //! stress, limit speeds, and runs over a revolution.
 
 use super::input::{LeverSpring, LoadsInput};
@@ -194,7 +194,7 @@ impl SplitForces {
     }
 }
 
-/// The kinetostatic model of a mechanism with its loads input (DESIGN §10).
+/// The kinetostatic model of a mechanism with its loads input (docs/loads.md).
 #[derive(Clone, Debug)]
 pub struct Kinetostatics<'a> {
     mech: &'a Mechanism,
