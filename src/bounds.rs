@@ -441,6 +441,22 @@ impl Loaded {
             if let Some(t) = to {
                 self.within(&f("to"), t, 0.0, MAX_MM, false, " mm")?;
             }
+            if let SegmentSpec::Rise { ramp: Some(r), .. }
+            | SegmentSpec::Fall { ramp: Some(r), .. } = sg
+            {
+                self.length(&f("ramp.height"), r.height)?;
+                self.within(
+                    &f("ramp.velocity"),
+                    r.velocity,
+                    0.0,
+                    MAX_MM,
+                    true,
+                    " mm/rad",
+                )?;
+                if let Some(b) = r.buildup {
+                    self.within(&f("ramp.buildup"), b, 0.0, 360.0, true, "°")?;
+                }
+            }
             for (key, v) in [("acceleration", acc), ("knots", knots)] {
                 if let Some(v) = v {
                     if v.len() > MAX_CONTROLS {

@@ -329,6 +329,8 @@ pub enum SegmentSpec {
         coefficients: Option<Vec<f64>>,
         /// With `law = "polynomial"`: `"free"` (default), `"zero"` or `"dwell"`.
         top: Option<String>,
+        /// An opening ramp at the rise's start (docs/spec.md, "Ramps").
+        ramp: Option<RampSpec>,
     },
     Fall {
         law: String,
@@ -339,6 +341,8 @@ pub enum SegmentSpec {
         end_jerk: Option<String>,
         coefficients: Option<Vec<f64>>,
         top: Option<String>,
+        /// A closing ramp at the fall's end.
+        ramp: Option<RampSpec>,
     },
     Plateau {
         duration: f64,
@@ -346,6 +350,19 @@ pub enum SegmentSpec {
     Dwell {
         duration: f64,
     },
+}
+
+/// `ramp = { height, velocity, buildup }` of a rise or fall: the constant-velocity section at
+/// its dwell end.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RampSpec {
+    /// Lift at the ramp's flank end above the dwell, mm.
+    pub height: f64,
+    /// The ramp's constant velocity, mm per cam radian.
+    pub velocity: f64,
+    /// The velocity build-up at the dwell end, degrees (default half of height/velocity).
+    pub buildup: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -953,6 +970,44 @@ impl Loaded {
         }
     }
 
+    /// `law` with the segment's ramp, if it has one, at its dwell end (`at_end` for a fall).
+    #[allow(clippy::too_many_arguments)]
+    fn ramped(
+        &self,
+        name: &str,
+        i: usize,
+        law: Law,
+        ramp: &Option<RampSpec>,
+        step_mm: f64,
+        duration_deg: f64,
+        at_end: bool,
+    ) -> Result<Law, SpecError> {
+        let Some(r) = ramp else {
+            return Ok(law);
+        };
+        let ramp = hvvt_synthesis::ramp::Ramp {
+            height_mm: r.height,
+            velocity_mm_per_rad: r.velocity,
+            buildup_deg: r.buildup,
+        };
+        hvvt_synthesis::ramp::RampedLaw::new(
+            name,
+            Some(i),
+            law,
+            ramp,
+            step_mm,
+            duration_deg,
+            at_end,
+        )
+        .map(|r| Law::Ramped(std::sync::Arc::new(r)))
+        .map_err(|e| match e {
+            SynthesisError::InputCurve { reason, .. } => {
+                self.error(&format!("{name}.lift.segments[{i}].ramp"), reason)
+            }
+            e => self.synthesis_error(&e),
+        })
+    }
+
     /// The law of segment `i` of curve `name`: a closed-form law by name, or with
     /// `law = "acceleration"` an [`AccelerationLaw`] from the valve acceleration's shape
     /// (`acceleration`, `knots`, `end_jerk`; those three apply to that law only).
@@ -1113,6 +1168,8 @@ impl Loaded {
             )),
             (Some(segs), None) => {
                 let mut out = Vec::with_capacity(segs.len());
+                // The lift each segment starts from: a ramp's shares are of its flank's step.
+                let mut level = 0.0;
                 for (i, sg) in segs.iter().enumerate() {
                     out.push(match sg {
                         SegmentSpec::Rise {
@@ -1124,8 +1181,9 @@ impl Loaded {
                             end_jerk,
                             coefficients,
                             top,
-                        } => Segment::Rise {
-                            law: self.segment_law(
+                            ramp,
+                        } => {
+                            let law = self.segment_law(
                                 name,
                                 i,
                                 n,
@@ -1134,10 +1192,16 @@ impl Loaded {
                                 end_jerk,
                                 (coefficients, top),
                                 false,
-                            )?,
-                            duration_deg: *duration,
-                            to_mm: *to,
-                        },
+                            )?;
+                            let end = to.unwrap_or(vmax);
+                            let step = end - level;
+                            level = end;
+                            Segment::Rise {
+                                law: self.ramped(name, i, law, ramp, step, *duration, false)?,
+                                duration_deg: *duration,
+                                to_mm: *to,
+                            }
+                        }
                         SegmentSpec::Fall {
                             law: n,
                             duration,
@@ -1147,8 +1211,9 @@ impl Loaded {
                             end_jerk,
                             coefficients,
                             top,
-                        } => Segment::Fall {
-                            law: self.segment_law(
+                            ramp,
+                        } => {
+                            let law = self.segment_law(
                                 name,
                                 i,
                                 n,
@@ -1157,10 +1222,16 @@ impl Loaded {
                                 end_jerk,
                                 (coefficients, top),
                                 true,
-                            )?,
-                            duration_deg: *duration,
-                            to_mm: *to,
-                        },
+                            )?;
+                            let end = to.unwrap_or(0.0);
+                            let step = level - end;
+                            level = end;
+                            Segment::Fall {
+                                law: self.ramped(name, i, law, ramp, step, *duration, true)?,
+                                duration_deg: *duration,
+                                to_mm: *to,
+                            }
+                        }
                         SegmentSpec::Plateau { duration } => Segment::Plateau {
                             duration_deg: *duration,
                         },

@@ -180,6 +180,7 @@ fn spec_segment_toml(seg: &SegmentSpec) -> String {
             end_jerk,
             coefficients,
             top,
+            ramp,
         }
         | SegmentSpec::Fall {
             law,
@@ -190,6 +191,7 @@ fn spec_segment_toml(seg: &SegmentSpec) -> String {
             end_jerk,
             coefficients,
             top,
+            ramp,
         } => {
             let kind = if matches!(seg, SegmentSpec::Rise { .. }) {
                 "rise"
@@ -217,6 +219,17 @@ fn spec_segment_toml(seg: &SegmentSpec) -> String {
             }
             if let Some(t) = top {
                 s += &format!(", top = \"{t}\"");
+            }
+            if let Some(r) = ramp {
+                s += &format!(
+                    ", ramp = {{ height = {}, velocity = {}",
+                    toml_f64(r.height),
+                    toml_f64(r.velocity)
+                );
+                if let Some(b) = r.buildup {
+                    s += &format!(", buildup = {}", toml_f64(b));
+                }
+                s += " }";
             }
             s + " }"
         }
@@ -285,6 +298,7 @@ fn pick_event(segs: &[SegmentSpec], index: usize, vmax: f64) -> Result<PickedEve
                 ))
             }
         }
+        refuse_ramps(&segs[i..=j], i)?;
         return Ok(PickedEvent {
             index,
             before: segs[..i].iter().map(spec_segment_toml).collect(),
@@ -540,9 +554,29 @@ fn resolve_pitch(
     Ok((pitch, pitch_origin))
 }
 
+/// The optimiser shapes dwell-to-dwell flanks: pasting its segments over ramped ones would drop
+/// the ramps without a word, so an event with one is refused (`first`: the index of `segs[0]`).
+fn refuse_ramps(segs: &[SegmentSpec], first: usize) -> Result<(), String> {
+    let ramped = |s: &SegmentSpec| {
+        matches!(
+            s,
+            SegmentSpec::Rise { ramp: Some(_), .. } | SegmentSpec::Fall { ramp: Some(_), .. }
+        )
+    };
+    match segs.iter().position(ramped) {
+        Some(k) => Err(format!(
+            "segment {} has a ramp: the optimiser shapes dwell-to-dwell flanks; optimise the \
+             event without its ramps, then add them back (docs/spec.md, \"Ramps\")",
+            first + k + 1
+        )),
+        None => Ok(()),
+    }
+}
+
 /// The event of a segment list: (base dwell before the rise, rise + plateau + fall), when the
 /// curve is one event (dwells, one rise to the maximum, plateaus, one fall to 0, dwells).
 fn event_of(segs: &[SegmentSpec], vmax: f64) -> Result<(f64, f64), String> {
+    refuse_ramps(segs, 0)?;
     let rises = segs
         .iter()
         .filter(|s| matches!(s, SegmentSpec::Rise { .. }))

@@ -9,7 +9,7 @@
 use super::kin_error;
 use crate::error::AppError;
 use crate::settings::SimSettings;
-use crate::spec::Loaded;
+use crate::spec::{Loaded, SegmentSpec};
 use hvvt_kinematics::pair_optimise::{
     PairEvaluation, PairOptions, PairProblem, PairProgress, PairShape,
 };
@@ -81,6 +81,26 @@ pub fn run(spec: &Path, evaluations: Option<usize>, json: bool) -> Result<ExitCo
             "eccentric.kind",
             "a static eccentric has one input curve: use `hvvt optimise` without --pair",
         )));
+    }
+    // The pair search writes both curves anew, dwell to dwell: ramps would be dropped.
+    let curves = [
+        ("cam", Some(&loaded.spec.cam.lift)),
+        ("eccentric", loaded.spec.eccentric.lift.as_ref()),
+    ];
+    for (name, lift) in curves {
+        let segs = lift.and_then(|l| l.segments.as_deref()).unwrap_or_default();
+        if let Some(k) = segs.iter().position(|s| {
+            matches!(
+                s,
+                SegmentSpec::Rise { ramp: Some(_), .. } | SegmentSpec::Fall { ramp: Some(_), .. }
+            )
+        }) {
+            return Err(AppError::from(loaded.error(
+                &format!("{name}.lift.segments[{k}].ramp"),
+                "the pair search shapes dwell-to-dwell flanks: search without the ramps, then add \
+                 them back (docs/spec.md, \"Ramps\")",
+            )));
+        }
     }
     let settings = SimSettings::resolve(loaded, None, None, None)?;
     let design = loaded.synthesize()?;

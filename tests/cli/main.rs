@@ -16,6 +16,7 @@ mod optimise;
 mod outputs;
 mod pair;
 mod pipeline;
+mod ramps;
 mod readme;
 mod regression;
 mod report;

@@ -56,6 +56,7 @@
 
 pub use crate::accel::{AccelerationLaw, EndJerk};
 pub use crate::polylaw::{PolyTop, PolynomialLaw};
+use crate::ramp::RampedLaw;
 use crate::SynthesisError;
 use hvvt_geometry::Jet;
 use std::f64::consts::PI;
@@ -94,6 +95,9 @@ pub enum Law {
     /// Polynomial: `s″ = u⁴·Q(u)` with shape coefficients, closed exactly (see
     /// [`crate::polylaw`]); leaves its dwell as `u⁶` like 6-7-8-9-10-11.
     Polynomial(Arc<PolynomialLaw>),
+    /// A flank with an opening or closing ramp at its dwell end, the rest shaped by a base law
+    /// (see [`crate::ramp`]).
+    Ramped(Arc<RampedLaw>),
 }
 
 /// The dimensionless extremes of a law's derivatives, closed-form (see the module docs).
@@ -191,6 +195,7 @@ impl Law {
             Law::ModifiedTrapezoid => mirrored(u, modified_trapezoid_first_half),
             Law::Acceleration(a) => a.eval(u),
             Law::Polynomial(p) => p.eval(u),
+            Law::Ramped(r) => r.eval(u),
         }
     }
 
@@ -202,6 +207,14 @@ impl Law {
     /// A polynomial law (shared behind an [`Arc`]).
     pub fn polynomial(law: PolynomialLaw) -> Law {
         Law::Polynomial(Arc::new(law))
+    }
+
+    /// The ramped law inside, if this flank has a ramp.
+    pub fn as_ramped(&self) -> Option<&RampedLaw> {
+        match self {
+            Law::Ramped(r) => Some(r),
+            _ => None,
+        }
     }
 
     /// The acceleration-based law inside, if this is one.
@@ -219,6 +232,7 @@ impl Law {
         match self {
             Law::Acceleration(a) => Law::acceleration(a.reversed()),
             Law::Polynomial(p) => Law::polynomial(p.reversed()),
+            Law::Ramped(r) => Law::Ramped(Arc::new(r.reversed())),
             other => other.clone(),
         }
     }
@@ -237,6 +251,7 @@ impl Law {
             Law::Harmonic => "harmonic",
             Law::Acceleration(_) => "acceleration",
             Law::Polynomial(_) => "polynomial",
+            Law::Ramped(r) => r.base().name(),
         }
     }
 
@@ -265,6 +280,7 @@ impl Law {
             Law::Harmonic => sym(PI / 2.0, PI * PI / 2.0, PI * PI * PI / 2.0),
             Law::Acceleration(a) => a.coefficients(),
             Law::Polynomial(p) => p.coefficients(),
+            Law::Ramped(r) => r.coefficients(),
         }
     }
 
@@ -282,6 +298,7 @@ impl Law {
             Law::Poly4567 | Law::Poly67891011 => true,
             Law::Acceleration(a) => a.ends() == EndJerk::Zero,
             Law::Polynomial(p) => p.zero_end_jerk(),
+            Law::Ramped(r) => r.zero_end_jerk(),
             _ => false,
         }
     }
@@ -456,7 +473,9 @@ mod tests {
             Law::ModifiedSine => (0.5, 0.125, 0.875, 0.0),
             Law::ModifiedTrapezoid => (0.5, 0.25, 0.75, 0.0),
             Law::Harmonic => (0.5, 0.0, 1.0, 0.5),
-            Law::Acceleration(_) | Law::Polynomial(_) => unreachable!("not in Law::ALL"),
+            Law::Acceleration(_) | Law::Polynomial(_) | Law::Ramped(_) => {
+                unreachable!("not in Law::ALL")
+            }
         }
     }
 
@@ -468,7 +487,11 @@ mod tests {
             Law::Poly4567 => Some([(2.1875, 5e-5), (7.5132, 5e-5), (52.5, 5e-2)]),
             Law::ModifiedSine => Some([(1.7596, 5e-5), (5.5280, 5e-5), (69.466, 5e-4)]),
             Law::ModifiedTrapezoid => Some([(2.0, 0.0), (4.8881, 5e-5), (61.426, 5e-4)]),
-            Law::Harmonic | Law::Poly67891011 | Law::Acceleration(_) | Law::Polynomial(_) => None,
+            Law::Harmonic
+            | Law::Poly67891011
+            | Law::Acceleration(_)
+            | Law::Polynomial(_)
+            | Law::Ramped(_) => None,
         }
     }
 

@@ -19,6 +19,7 @@ pub mod lift;
 pub mod optimise;
 pub mod polylaw;
 pub mod pose;
+pub mod ramp;
 pub mod rebuild;
 pub mod simplex;
 mod transfer;
