@@ -615,14 +615,27 @@ impl Loaded {
         self.spec.limits.to_limits()
     }
 
-    /// Synthesises the design the spec describes; errors are located in the spec.
+    /// Synthesises the design the spec describes and holds it to its round trip (the forward
+    /// solve along the synthesis motions gives back the input curves, on the assembled branch:
+    /// `hvvt_kinematics::roundtrip`); errors are located in the spec.
     ///
     /// # Errors
     ///
-    /// A field out of range, or a synthesis that fails ([`Loaded::synthesis_error`]).
+    /// A field out of range, or a synthesis that fails or does not round-trip
+    /// ([`Loaded::synthesis_error`]).
     pub fn synthesize(&self) -> Result<Design, SpecError> {
         let input = self.design_input()?;
-        Design::synthesize(&input).map_err(|e| self.synthesis_error(&e))
+        let design = Design::synthesize(&input).map_err(|e| self.synthesis_error(&e))?;
+        use hvvt_kinematics::roundtrip::{round_trip, TOLERANCE};
+        match round_trip(&design, TOLERANCE) {
+            Ok(_) => Ok(design),
+            Err(hvvt_kinematics::KinematicsError::Synthesis { source, .. }) => {
+                Err(self.synthesis_error(&source))
+            }
+            Err(e) => Err(SpecError {
+                message: format!("{}: round trip: {e}", self.path.display()),
+            }),
+        }
     }
 
     /// Whether the eccentric is static (UniValve): the simulation sweeps its control angle.

@@ -12,6 +12,7 @@
 
 pub mod analysis;
 pub mod asmade;
+mod branch;
 pub mod dynamics;
 mod error;
 pub mod events;
@@ -21,6 +22,7 @@ pub mod limits;
 pub mod loads;
 pub mod measured;
 pub mod pair_optimise;
+pub mod roundtrip;
 mod run;
 pub mod superposed;
 pub mod timing;
@@ -180,10 +182,20 @@ impl Mechanism {
     /// Each roller centre lies on its pitch curve within 1e-12 mm; the rocker roller centre on
     /// the working pitch curve within 1e-12 mm.
     ///
+    /// # Branch
+    ///
+    /// Every position is on the branch the reference configuration is assembled in (each meet
+    /// on the reference side of its line of centres; a gate-roller lever in its reference
+    /// assembly mode). A continuation that lands on another branch, or a Newton solve that
+    /// does not converge, is solved again by bracketing every meet (or, for a gate roller, by
+    /// continuation from the reference configuration) before it is refused: the solve never
+    /// switches roots silently.
+    ///
     /// # Errors
     ///
     /// [`KinematicsError::Solve`] naming the stage (cam roller, eccentric roller, rocker
-    /// contact), the cam angle, the phase and the solver's diagnostics.
+    /// contact), the cam angle, the phase and the solver's diagnostics; a position with no
+    /// meet on the reference branch.
     #[inline]
     pub fn solve(&self, theta: f64, phase: f64, hint: &mut Hint) -> Result<State, KinematicsError> {
         let l = &self.layout;
@@ -193,10 +205,16 @@ impl Mechanism {
             phase_deg: phase.to_degrees(),
             source,
         };
-        let (p1, p2) = match l.guided {
-            Guided::CamRoller => self.rollers_guided_p1(theta, phase, hint, &err)?,
-            Guided::EccentricRoller => self.rollers_guided_p2(theta, phase, hint, &err)?,
-            Guided::Separate => self.rollers_gate(theta, phase, hint, &err)?,
+        let rollers = match l.guided {
+            Guided::CamRoller => self.rollers_guided_p1(theta, phase, hint, &err),
+            Guided::EccentricRoller => self.rollers_guided_p2(theta, phase, hint, &err),
+            Guided::Separate => self.rollers_gate(theta, phase, hint, &err),
+        };
+        // The branch check (module `branch`): a meet on the other side of its line of centres,
+        // or a Newton solve that gave up, is solved again the slow way before it is refused.
+        let (p1, p2) = match rollers {
+            Ok((p1, p2)) if self.off_branch(theta, phase, p1, p2).is_none() => (p1, p2),
+            first => self.rollers_on_branch(theta, phase, hint, first, &err)?,
         };
         let pose = l.lever_pose(p1, p2);
         let contact = match &self.working_as_made {
@@ -362,7 +380,15 @@ impl Mechanism {
             Eccentric::Rotating(pitch) => {
                 e_c + Vec2::from_angle(angle) * pitch.radius_d1(angle - turn_e).0
             }
-            Eccentric::Static { .. } => e_c + Vec2::from_angle(angle) * l.p2.distance(e_c),
+            // The point of the static circle on the ray from E at the hinted angle (E lies
+            // inside the circle): the previous P2, not a point at the reference distance.
+            Eccentric::Static { .. } => {
+                let (center, rho) = static_center.unwrap_or((e_c, l.p2.distance(e_c)));
+                let (d, w) = (Vec2::from_angle(angle), center - e_c);
+                let dw = d.dot(w);
+                let t = dw + (dw * dw - w.length_squared() + rho * rho).max(0.0).sqrt();
+                e_c + d * t
+            }
         };
         let p1h = c + Vec2::from_angle(hint.cam) * self.cam.radius_d1(hint.cam - turn_c).0;
         let p2h = ecc_point(hint.eccentric);

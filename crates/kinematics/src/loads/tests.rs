@@ -81,7 +81,7 @@ pub(crate) fn reference_design() -> &'static Design {
 }
 
 /// The reference design with its lever guided at `guide_point` (None: G = P1).
-fn reference_design_guided(guide_point: Option<Point>) -> Design {
+pub(crate) fn reference_design_guided(guide_point: Option<Point>) -> Design {
     {
         let layout = LayoutInput {
             cam: Disk {
