@@ -16,6 +16,7 @@ mod outputs;
 mod pair;
 mod pipeline;
 mod readme;
+mod refuse;
 mod regression;
 mod report;
 mod reread;

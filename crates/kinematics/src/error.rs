@@ -15,6 +15,8 @@ pub enum KinematicsError {
         cam_angle_deg: f64,
         /// Phase (or control angle), degrees.
         phase_deg: f64,
+        /// Whether `phase_deg` is a static eccentric's control angle.
+        control: bool,
         /// The solver's diagnostics.
         source: GeometryError,
     },
@@ -60,10 +62,19 @@ pub enum KinematicsError {
 impl fmt::Display for KinematicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            KinematicsError::Solve { stage, cam_angle_deg, phase_deg, source } => write!(
-                f,
-                "{stage} solve failed at cam angle {cam_angle_deg:.3}°, phase {phase_deg:.3}°: {source}"
-            ),
+            KinematicsError::Solve {
+                stage,
+                cam_angle_deg,
+                phase_deg,
+                control,
+                source,
+            } => {
+                let swept = if *control { "control angle" } else { "phase" };
+                write!(
+                    f,
+                    "{stage} solve failed at cam angle {cam_angle_deg:.3}°, {swept} {phase_deg:.3}°: {source}"
+                )
+            }
             KinematicsError::Geometry { what, source } => write!(f, "{what}: {source}"),
             KinematicsError::Option { field, reason } => write!(f, "{field}: {reason}"),
             KinematicsError::Loads { field, reason } => write!(f, "{field}: {reason}"),

@@ -203,6 +203,7 @@ impl Mechanism {
             stage,
             cam_angle_deg: theta.to_degrees(),
             phase_deg: phase.to_degrees(),
+            control: self.is_static(),
             source,
         };
         let rollers = match l.guided {

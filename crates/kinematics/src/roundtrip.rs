@@ -359,68 +359,78 @@ fn refusal(
         matches!(source, GeometryError::InvalidArgument(m) if m.contains("dead point"));
     let l = &design.layout;
     let guide = l.guided.name();
-    let (field, what) =
-        match stage {
-            "rocker contact" if matches!(motion, Motion::Control) => (
-                "eccentric.control",
-                format!(
-                    "the rocker roller runs off the end of the lever's working curve: the control \
-                 angle turns the lever further into the lift area than the synthesis motion \
-                 goes; narrow eccentric.control to the side that lowers the lift (0° is full \
-                 lift), or reverse eccentric.sense ({source})"
-                ),
+    let (field, what) = match stage {
+        "rocker contact" if matches!(motion, Motion::Control) => (
+            "eccentric.control",
+            format!(
+                "the rocker roller runs off the end of the lever's working curve (its lift area \
+                 ends 2 % of the cam lift beyond full lift): the control angle turns the lever \
+                 further into the lift area than the synthesis motion goes; narrow \
+                 eccentric.control to the side that lowers the lift (0° is full lift), or \
+                 reverse eccentric.sense ({source})"
             ),
-            "rocker contact" => (
-                "cam.max_lift",
-                format!(
-                    "the rocker roller finds no contact on the lever's working curve (it runs off \
+        ),
+        "rocker contact" => (
+            "cam.max_lift",
+            format!(
+                "the rocker roller finds no contact on the lever's working curve (it runs off \
                  the lift area); reduce the lifts or move the rocker ({source})"
-                ),
             ),
-            s if off_branch => {
-                (
-                    if s.starts_with("cam") {
-                        "cam.center"
-                    } else {
-                        "eccentric.center"
-                    },
-                    format!(
+        ),
+        s if off_branch => (
+            if s.starts_with("cam") {
+                "cam.center"
+            } else {
+                "eccentric.center"
+            },
+            format!(
                 "the {s} meet has no solution on the side of the line of centres the lever is \
                  assembled in: the two meets merge (a dead point of the linkage, the lever arm \
                  and the {} normal in line) and the lever would have to fold the other way; move \
                  {} so that the lever arm crosses the {} at an angle",
-                if s.starts_with("cam") { "cam's" } else { "eccentric's" },
-                if s.starts_with("cam") { "cam.center" } else { "eccentric.center" },
-                if s.starts_with("cam") { "cam" } else { "eccentric" },
-            ),
-                )
-            }
-            "lever pose on the gate" => (
-                "lever.guide_point",
-                format!(
-                "the lever cannot hold its gate roller on the guide with P1 on the cam and P2 on \
-                 the eccentric ({guide}): {source}; move lever.guide_point or the guide"
-            ),
-            ),
-            s => (
+                if s.starts_with("cam") {
+                    "cam's"
+                } else {
+                    "eccentric's"
+                },
                 if s.starts_with("cam") {
                     "cam.center"
                 } else {
                     "eccentric.center"
                 },
-                format!(
-                    "the {s} cannot be placed ({guide}): {source}; move the shaft centres or the \
-                 guide so that the lever reaches both disks"
-                ),
+                if s.starts_with("cam") {
+                    "cam"
+                } else {
+                    "eccentric"
+                },
             ),
-        };
+        ),
+        "lever pose on the gate" => (
+            "lever.guide_point",
+            format!(
+                "the lever cannot hold its gate roller on the guide with P1 on the cam and P2 on \
+                 the eccentric ({guide}): {source}; move lever.guide_point or the guide"
+            ),
+        ),
+        s => (
+            if s.starts_with("cam") {
+                "cam.center"
+            } else {
+                "eccentric.center"
+            },
+            format!(
+                "the {s} cannot be placed ({guide}): {source}; move the shaft centres or the \
+                 guide so that the lever reaches both disks"
+            ),
+        ),
+    };
     design_error(field, format!("{where_}: {what}"))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::loads::tests::reference_design_guided;
+    use crate::loads::tests::{reference_design_guided, univalve_design};
     use hvvt_geometry::Point;
 
     #[test]
@@ -493,6 +503,25 @@ mod tests {
             want > 3.0 && (s.contact.lift - want).abs() < 1e-8,
             "{} vs {want}",
             s.contact.lift
+        );
+    }
+
+    /// A control range that turns the lever further into the lift area than the synthesis
+    /// motion goes (here below the full-lift setting 0°) drives the rocker roller off the end of
+    /// the working curve at full cam lift: refused on `eccentric.control`, in control angles.
+    #[test]
+    fn a_control_range_that_runs_the_roller_off_the_curve_is_refused_in_control_angles() {
+        let mut d = univalve_design(None);
+        assert!(round_trip(&d, TOLERANCE).is_ok());
+        if let Some(se) = d.layout.static_eccentric.as_mut() {
+            se.control.0 = -20f64.to_radians();
+        }
+        let err = round_trip(&d, TOLERANCE).unwrap_err().to_string();
+        assert!(
+            err.contains("eccentric.control: at control angle -")
+                && err.contains("runs off the end of the lever's working curve")
+                && !err.contains("phase"),
+            "{err}"
         );
     }
 }

@@ -123,6 +123,47 @@ fn synthesis_point(layout: &Layout, u: f64) -> Result<(Rigid, Point), GeometryEr
     Ok((pose, layout.rocker_roller_at(Rot::new(alpha))))
 }
 
+/// A jam of the synthesis motion below the cam's base circle (it starts at −[`PAD`] of the
+/// cam lift, so that the working curve runs on past its transition point): the reference
+/// configuration sits on, or within that much cam lift of, a dead point of the linkage — two
+/// of its circles touch there instead of crossing. Named as what it is, with the field whose
+/// circle touches, instead of as a lift that is too large.
+fn dead_point_at_reference(
+    layout: &Layout,
+    h1: f64,
+    eccentric: &str,
+    reason: &str,
+) -> SynthesisError {
+    let cam_on_guide = layout.guided == crate::Guided::CamRoller && layout.p1_at(h1).is_err();
+    let (field, touch) = if cam_on_guide {
+        ("guide.center", "the guide and the cam's base pitch circle")
+    } else if layout.guided == crate::Guided::CamRoller {
+        (
+            "eccentric.center",
+            "the circle of the lever arm about P1 and the eccentric's pitch circle",
+        )
+    } else {
+        (
+            "lever.guide_point",
+            "the guide, the cam's and the eccentric's circles",
+        )
+    };
+    SynthesisError::layout(
+        field,
+        format!(
+            "the reference configuration is a dead point of the linkage, or within {:.0} % of the \
+             cam lift of one: {touch} touch at the reference instead of crossing, so the lever \
+             cannot follow the synthesis motion (cam rising with {eccentric}, from {h1:.3} mm — \
+             it starts {:.0} % of the cam lift below the base circle so that the working curve \
+             runs on past its transition point): {reason}. Move {field} so that they cross at an \
+             angle at the reference (cam.max_lift is not the cause)",
+            100.0 * PAD,
+            100.0 * PAD,
+            reason = reason.split("; reduce").next().unwrap_or(reason),
+        ),
+    )
+}
+
 impl WorkingCurve {
     /// Synthesises the lift area with `intervals` spline pieces per unit of u.
     ///
@@ -155,6 +196,9 @@ impl WorkingCurve {
                             layout.jam_reason(h1, layout.eccentric.max_lift),
                         )
                     };
+                    if h1 < 0.0 {
+                        return dead_point_at_reference(layout, h1, &eccentric, &reason);
+                    }
                     SynthesisError::layout(
                         "cam.max_lift",
                         format!(

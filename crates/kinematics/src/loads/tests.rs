@@ -202,6 +202,11 @@ fn univalve_mechanism() -> &'static Mechanism {
 
 /// The UniValve layout with its lever guided at `guide_point` (None: G = P1).
 fn univalve_guided(guide_point: Option<Point>) -> Mechanism {
+    Mechanism::from_design(&univalve_design(guide_point))
+}
+
+/// The UniValve design of `profiles/univalve.toml` guided at `guide_point` (None: G = P1).
+pub(crate) fn univalve_design(guide_point: Option<Point>) -> Design {
     {
         let law = Law::parse("cam", Some(0), "4-5-6-7").expect("law");
         let cam_lift = LiftCurve::from_segments(
@@ -263,15 +268,14 @@ fn univalve_guided(guide_point: Option<Point>) -> Mechanism {
                 control: (0.0, 90f64.to_radians()),
             }),
         };
-        let d = Design::synthesize(&DesignInput {
+        Design::synthesize(&DesignInput {
             layout,
             cam_lift,
             eccentric_lift,
             step: 0.1f64.to_radians(),
             working_intervals: 1000,
         })
-        .expect("UniValve design synthesises");
-        Mechanism::from_design(&d)
+        .expect("UniValve design synthesises")
     }
 }
 
