@@ -319,3 +319,57 @@ fn meet_on_side(
     }
     best.map(|(_, p)| p)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::loads::tests::univalve_design;
+
+    /// The gate-roller lever (VALVETRONIC-type, G = (22, 43)) at control angle 60°: from a poor
+    /// hint the plain Newton solve of the pose fails or lands off the reference assembly; the
+    /// solve retries by continuation from the reference and gives the position a run reaches
+    /// by small steps.
+    #[test]
+    fn a_gate_pose_from_a_poor_hint_is_retried_not_refused() {
+        let m = Mechanism::from_design(&univalve_design(Some(Point::new(22.0, 43.0))));
+        let (theta, gamma) = (95f64.to_radians(), 60f64.to_radians());
+        let truth = m.gate_from_reference(theta, gamma).expect("continued");
+        let err = |_: &'static str, e: GeometryError| KinematicsError::Geometry {
+            what: "test",
+            source: e,
+        };
+        let mut fails = 0;
+        for turn in [2.0, 2.5, 3.0, -2.5] {
+            let poor = Hint {
+                cam: (truth.0 - m.layout.cam.center).angle() + turn,
+                ..m.reference_hint()
+            };
+            let mut h = poor;
+            let fast = m.rollers_gate(theta, gamma, &mut h, &err);
+            let off = match fast {
+                Ok((p1, p2)) => {
+                    p1.distance(truth.0) > 1e-6 || m.off_branch(theta, gamma, p1, p2).is_some()
+                }
+                Err(_) => true,
+            };
+            fails += usize::from(off);
+            let mut h = poor;
+            let s = m.solve(theta, gamma, &mut h).expect("retried");
+            assert!(s.p1.distance(truth.0) < 1e-9 && s.p2.distance(truth.1) < 1e-9);
+        }
+        assert!(
+            fails > 0,
+            "no poor hint made the plain solve fail: the test shows nothing"
+        );
+        // From the previous position (a run's hint) the plain solve converges at once.
+        let mut h = Hint {
+            cam: (truth.0 - m.layout.cam.center).angle(),
+            eccentric: (truth.1 - m.layout.eccentric.center).angle(),
+            u: 0.0,
+        };
+        let (p1, _) = m
+            .rollers_gate(theta, gamma, &mut h, &err)
+            .expect("from the last pose");
+        assert!(p1.distance(truth.0) < 1e-9);
+    }
+}
