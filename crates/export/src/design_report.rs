@@ -365,9 +365,14 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
     });
 
     // 6. Pressure angles.
-    let mut blocks = vec![Block::Paragraph(
-        "Angle between the contact normal and the direction the roller centre can move: cam roller against the guide, eccentric roller against its circle about the cam-roller axle, rocker roller against its circle about the rocker pivot.".into(),
-    )];
+    let [cam_ref, ecc_ref] = hvvt_kinematics::limits::pressure_references(ev.design.layout.guided)
+        .map(|r| {
+            r.replace("P1", "the cam-roller axle")
+                .replace("P2", "the eccentric-roller axle")
+        });
+    let mut blocks = vec![Block::Paragraph(format!(
+        "Angle between the contact normal and the direction the roller centre can move: cam roller against {cam_ref}, eccentric roller against {ecc_ref}, rocker roller against its circle about the rocker pivot."
+    ))];
     type Pick = fn(&analysis::PressureAngles) -> f64;
     let contacts: [(&str, &str, Pick, f64); 3] = [
         (

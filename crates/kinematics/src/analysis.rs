@@ -12,8 +12,9 @@
 //!   |ρ_contour| = |ρ_pitch| + r; the EDM wire must fit into it.
 //! - *Pressure angle*: the angle, in [0°, 90°], between the contact normal (the pitch-curve
 //!   normal at the roller centre) and the direction the roller centre can move (DESIGN §8).
-//!   Cam roller P1: the tangent of the guide circle at P1 (P1 is the guide point G). Eccentric
-//!   roller P2: the tangent of P2's circle about P1 on the lever. Rocker roller P3: the tangent of
+//!   With G = P1: cam roller P1 against the tangent of the guide circle at P1, eccentric
+//!   roller P2 against the tangent of P2's circle about P1 on the lever (G = P2 and a gate
+//!   roller: `limits::pressure_references`, docs/layouts.md). Rocker roller P3: the tangent of
 //!   P3's circle about the rocker pivot A, against the working-curve normal (radial from G on
 //!   the zero-lift arc).
 //!

@@ -56,8 +56,9 @@ pub struct Limits {
     /// EDM spark gap (overcut per side), mm. Default 0.03. A concave contour radius must be at
     /// least wire radius + spark gap.
     pub spark_gap: f64,
-    /// Largest pressure angle at the cam roller (normal against the guide tangent), degrees.
-    /// Default 30 (the usual limit of a translating roller follower).
+    /// Largest pressure angle at the cam roller (normal against the direction P1 can move with
+    /// the eccentric held: the guide tangent for G = P1, [`pressure_references`] for the
+    /// others), degrees. Default 30 (the usual limit of a translating roller follower).
     pub pressure_angle_cam: f64,
     /// Largest pressure angle at the eccentric roller (normal against the tangent of its circle
     /// about the cam-roller axle), degrees. Default 30.
@@ -219,6 +220,7 @@ impl Evaluation {
         ];
         let swept = Swept::of(&mech).noun();
         let mut rows = limit_rows(limits, &runs, &sweeps, &curvature, swept);
+        label_pressure_rows(&mut rows, design.layout.guided);
         if let Some(tol) = limits.main_event_unchanged {
             rows.push(main_event_row(&runs, tol, swept));
         }
@@ -367,6 +369,36 @@ fn worst_over<T>(
         }
     }
     best
+}
+
+/// What the cam and eccentric rollers' pressure angles are measured against, by layout
+/// (docs/layouts.md, "Pressure angles"): the direction the roller centre can move with the other
+/// disk held.
+pub fn pressure_references(guided: hvvt_synthesis::Guided) -> [&'static str; 2] {
+    use hvvt_synthesis::Guided;
+    match guided {
+        Guided::CamRoller => ["the guide", "its circle about P1"],
+        Guided::EccentricRoller => ["its circle about P2", "the guide"],
+        Guided::Separate => [
+            "its circle about the lever's instantaneous centre",
+            "its circle about the lever's instantaneous centre",
+        ],
+    }
+}
+
+/// The cam and eccentric pressure-angle rows' descriptions for the layout `guided` (the rows
+/// are written for G = P1).
+pub(crate) fn label_pressure_rows(rows: &mut [LimitRow], guided: hvvt_synthesis::Guided) {
+    let [cam, ecc] = pressure_references(guided);
+    for r in rows.iter_mut() {
+        let (roller, against) = match r.name.as_str() {
+            "pressure_angle.cam" => ("cam", cam),
+            "pressure_angle.eccentric" => ("eccentric", ecc),
+            _ => continue,
+        };
+        r.description =
+            format!("largest pressure angle at the {roller} roller (against {against})");
+    }
 }
 
 pub(crate) fn limit_rows(

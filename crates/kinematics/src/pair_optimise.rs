@@ -705,6 +705,7 @@ impl PairProblem {
         ];
         let swept = Swept::of(&mech);
         let mut rows = limits::limit_rows(&self.limits, &runs, &sweeps, &curvature, swept.noun());
+        limits::label_pressure_rows(&mut rows, design.layout.guided);
         fold_seat_steps(&mut rows, &runs);
         let family = Family::from_runs(
             "pair candidate",
