@@ -89,9 +89,21 @@ fn exact2(v: &[f64]) -> Result<[f64; 2], String> {
     }
 }
 
-/// Reads at most `max` bytes of `path`; more is an error naming the bound.
+/// Reads at most `max` bytes of `path`; more is an error naming the bound. A FIFO or a socket
+/// is refused before it is opened: opening a FIFO waits for a writer that may never come (a
+/// hang, not an error); a device such as /dev/zero is read up to the bound like a file.
 pub fn read_bounded(path: &std::path::Path, max: u64) -> Result<Vec<u8>, String> {
     use std::io::Read;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        let t = std::fs::metadata(path)
+            .map_err(|e| e.to_string())?
+            .file_type();
+        if t.is_fifo() || t.is_socket() {
+            return Err("a FIFO or socket, not a file: give the file itself".into());
+        }
+    }
     let f = std::fs::File::open(path).map_err(|e| e.to_string())?;
     let mut buf = Vec::new();
     f.take(max + 1)

@@ -100,6 +100,8 @@ fn bases() -> Vec<(String, String)> {
         // The guide on P2 (two rotating disks) and a gate roller (the 3 × 3 Newton pose).
         "hvvt-upvalve",
         "valvetronic-type",
+        // `[engine]` and the polynomial law.
+        "exhaust-second-event",
     ]
     .iter()
     .map(|name| {
@@ -120,6 +122,15 @@ fn bases() -> Vec<(String, String)> {
             })
             .collect();
         let mut text = light.join("\n") + "\n";
+        if *name == "lift-reduction" {
+            // A table transfer law (PCHIP) for the mutations to reach.
+            text = text
+                .replace(
+                    "transfer = \"ramp\"",
+                    "transfer = \"table\"\ntable = [[0.0, 0.0], [0.1, 0.0125], [0.5, 0.45], [1.0, 1.0]]",
+                )
+                .replace("ramp = 0.1 ", "# ramp = 0.1 ");
+        }
         if *name == "opening-duration" {
             // A [dynamics] section for the mutations to reach (check runs it at one speed).
             text += "\n[dynamics]\ntrain_damping = 0.05\nspring_masses = 4\nseat_stiffness = 50000.0\nseat_damping = 0.3\nspeed = [2000.0, 2000.0]\n\n[dynamics.limits]\nseating_velocity = 1.0\nbounce_height = 0.05\n";
@@ -325,6 +336,7 @@ fn command_lines(rng: &mut Rng) -> Vec<Vec<String>> {
         v(&["export", "m.toml", "--dxf", "out", "--point-spacing", "0.5"]),
         v(&["check", "m.toml"]),
         v(&["dynamics", "m.toml", "-o", "out", "--rpm", "2000"]),
+        v(&["loads", "m.toml", "-o", "out", "--rpm", "2000"]),
         v(&["report", "m.toml", "-o", "out/report.html"]),
         v(&["optimise", "m.toml", "--law", "4-5-6-7"]),
         v(&["optimise", "m.toml", "--pair", "--evaluations", "1"]),
@@ -496,4 +508,101 @@ fn the_located_check_knows_a_place_from_none() {
     assert_eq!(non_finite("1.5,NaN,2"), Some("NaN".into()));
     assert_eq!(non_finite("x,-inf"), Some("inf".into()));
     assert_eq!(non_finite("information, finite 1e308"), None);
+}
+
+/// Hostile files where a command reads one (issue 25): a FIFO with no writer, /dev/zero, a
+/// sparse 20 GiB file, a symlink to a directory, a DXF with a NaN and one with 10⁶ entities, a
+/// ragged CSV and a 10⁷-row one. Every read must end — refused within the timeout, exit 2, the
+/// path or its flag named, nothing written, no panic.
+#[test]
+fn hostile_files_are_refused_in_time_and_in_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = std::fs::read_to_string(root().join("profiles/opening-duration.toml")).unwrap();
+    std::fs::write(d.join("m.toml"), spec).unwrap();
+    let fifo = d.join("fifo");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+    let sparse = d.join("sparse.toml");
+    std::fs::File::create(&sparse)
+        .unwrap()
+        .set_len(20 << 30)
+        .unwrap();
+    std::os::unix::fs::symlink(d, d.join("dirlink")).unwrap();
+    let line = |a: &str| format!("0\nLINE\n8\n0\n10\n{a}\n20\n0\n11\n1\n21\n1\n");
+    let dxf = |body: String| format!("0\nSECTION\n2\nENTITIES\n{body}0\nENDSEC\n0\nEOF\n");
+    std::fs::write(d.join("nan.dxf"), dxf(line("nan") + &line("0"))).unwrap();
+    std::fs::write(d.join("many.dxf"), dxf(line("0").repeat(1_000_000))).unwrap();
+    std::fs::write(
+        d.join("ragged.csv"),
+        "crank_angle_deg,lift_mm\n0,0\n10,1,5\n20\n",
+    )
+    .unwrap();
+    let mut rows = String::from("crank_angle_deg,lift_mm\n");
+    rows.push_str(&"0,0\n".repeat(10_000_000));
+    std::fs::write(d.join("rows.csv"), rows).unwrap();
+    let path = |n: &str| d.join(n).display().to_string();
+    let s = |a: &[&str]| a.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let mut failures = Vec::new();
+    let specs = [
+        path("fifo"),
+        "/dev/zero".into(),
+        path("sparse.toml"),
+        path("dirlink"),
+    ];
+    let mut runs: Vec<(Vec<String>, String)> = specs
+        .iter()
+        .map(|p| (s(&["synth", p, "-o", "out"]), p.clone()))
+        .collect();
+    for f in [
+        "fifo",
+        "nan.dxf",
+        "many.dxf",
+        "ragged.csv",
+        "rows.csv",
+        "dirlink",
+    ] {
+        let f = path(f);
+        let m = "m.toml";
+        runs.push((
+            s(&[
+                "compare-measured",
+                m,
+                "--measured",
+                &f,
+                "--phase",
+                "100",
+                "-o",
+                "out",
+            ]),
+            "--measured".into(),
+        ));
+        runs.push((
+            s(&["inspect", m, "--cam", &f, "--phase", "100"]),
+            "--cam".into(),
+        ));
+    }
+    runs.push((
+        s(&["inspect", "m.toml", "--cam", "/dev/zero", "--phase", "100"]),
+        "--cam".into(),
+    ));
+    for (args, place) in runs {
+        let shown = args.join(" ");
+        let Some((code, _, stderr)) = run(&args, d) else {
+            failures.push(format!("`hvvt {shown}` hung"));
+            continue;
+        };
+        let mut files = Vec::new();
+        files_under(&d.join("out"), &mut files);
+        if code != Some(2)
+            || stderr.contains("panicked")
+            || !stderr.contains(&place)
+            || !files.is_empty()
+        {
+            failures.push(format!(
+                "`hvvt {shown}`: exit {code:?}, wrote {files:?}: {stderr}"
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

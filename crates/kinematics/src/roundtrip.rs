@@ -29,10 +29,14 @@ use hvvt_synthesis::{Design, SynthesisError};
 
 /// The round-trip tolerance every command holds a synthesis to, mm: the largest difference
 /// between the valve lift of the forward solve and the input curve at a synthesised disk
-/// angle. What is left there is the rounding of the pose and contact solves (1e-12 mm each)
-/// through the lever ratios: measured at most 1.1e-10 mm on the shipped profiles
-/// (`cargo run --example round_trip profiles/*.toml`), so 1e-8 mm leaves a factor 90.
-pub const TOLERANCE: f64 = 1e-8;
+/// angle. With the ramp laws what is left there is the rounding of the pose and contact solves
+/// (1e-12 mm each) through the lever ratios: measured at most 1.1e-10 mm on the shipped
+/// profiles (`cargo run --example round_trip profiles/*.toml`). A `"table"` transfer law is
+/// only C1 (PCHIP), and the C2 spline of the working curve leaves up to 8.0e-7 mm at its
+/// points (measured: `lift-reduction.toml` with the table [[0, 0], [0.1, 0.0125], [0.5, 0.45],
+/// [1, 1]]). 1e-5 mm holds both with a margin and is 20 times below the finest arc-fit
+/// tolerance (2e-4 mm); a lever on the wrong branch misses by millimetres.
+pub const TOLERANCE: f64 = 1e-5;
 
 /// Step of the control-angle sweeps of a static eccentric, rad (0.25°).
 const CONTROL_STEP: f64 = 0.25 * std::f64::consts::PI / 180.0;
