@@ -101,12 +101,24 @@ pub fn inputs_read() -> Vec<std::path::PathBuf> {
     INPUTS.lock().map(|v| v.clone()).unwrap_or_default()
 }
 
-/// Reads at most `max` bytes of `path`; more is an error naming the bound. The path is
-/// remembered as an input of this run ([`inputs_read`]).
+/// Reads at most `max` bytes of `path`; more is an error naming the bound. A FIFO or a socket
+/// is refused before it is opened: opening a FIFO waits for a writer that may never come (a
+/// hang, not an error); a device such as /dev/zero is read up to the bound like a file. The
+/// path is remembered as an input of this run ([`inputs_read`]).
 pub fn read_bounded(path: &std::path::Path, max: u64) -> Result<Vec<u8>, String> {
     use std::io::Read;
     if let Ok(mut v) = INPUTS.lock() {
         v.push(path.to_path_buf());
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        let t = std::fs::metadata(path)
+            .map_err(|e| e.to_string())?
+            .file_type();
+        if t.is_fifo() || t.is_socket() {
+            return Err("a FIFO or socket, not a file: give the file itself".into());
+        }
     }
     let f = std::fs::File::open(path).map_err(|e| e.to_string())?;
     let mut buf = Vec::new();

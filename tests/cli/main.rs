@@ -18,6 +18,7 @@ mod pair;
 mod pipeline;
 mod ramps;
 mod readme;
+mod refuse;
 mod regression;
 mod report;
 mod reread;
