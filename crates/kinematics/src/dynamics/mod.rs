@@ -18,6 +18,7 @@ mod family;
 mod input;
 mod model;
 mod run;
+mod stepper;
 mod stiffness;
 #[cfg(test)]
 mod tests;
@@ -27,7 +28,7 @@ pub use input::{
     DynamicsInput, TrainStiffness, MAX_REVOLUTIONS, MAX_SPRING_MASSES, MAX_STIFFNESS,
     MIN_STIFFNESS, MIN_TOLERANCE,
 };
-pub use model::{Excitation, Model, StateForces};
+pub use model::{Contacts, Excitation, Model, StateForces};
 pub use run::{integrate_revolution, simulate, DynamicsRun, DynamicsSummary, Interval, MAX_STEPS};
 pub use stiffness::{derive_train_stiffness, line_contact_stiffness, StiffnessParts};
 

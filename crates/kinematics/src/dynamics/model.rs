@@ -214,6 +214,15 @@ pub struct StateForces {
     pub spring: f64,
 }
 
+/// Which one-sided contacts push on the valve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Contacts {
+    /// The train (pad) contact.
+    pub train: bool,
+    /// The seat.
+    pub seat: bool,
+}
+
 impl Model {
     /// The model of a valve train: masses and spring from `valve`, gravity `gravity_u` (m/s²
     /// along the valve's opening direction), train stiffness `train_stiffness` (N/mm, given or
@@ -362,20 +371,65 @@ impl Model {
         f
     }
 
+    /// The two one-sided contacts' switching functions at `state`, N: for the train
+    /// `k_t·δ + min(0, c_t·δ̇)`, for the seat `−k_s·x + min(0, −c_s·ẋ)`. Each is continuous
+    /// across its contact change and positive exactly where that contact pushes (where
+    /// [`Model::forces`] gives it a force above zero), so a change of contact is a sign change
+    /// the integrator can locate.
+    #[inline]
+    pub fn switching(&self, state: &[f64], xk: f64, xk_dot: f64) -> [f64; 2] {
+        let d = self.dofs();
+        let (x, v) = (state[0], state[d]);
+        let delta = xk + self.seat_offset - x;
+        [
+            self.train_stiffness * delta + (self.train_damping * (xk_dot - v)).min(0.0),
+            -self.seat_stiffness * x + (-self.seat_damping * v).min(0.0),
+        ]
+    }
+
+    /// Which contacts push at `state`: the signs of [`Model::switching`].
+    #[inline]
+    pub fn contacts(&self, state: &[f64], xk: f64, xk_dot: f64) -> Contacts {
+        let [t, s] = self.switching(state, xk, xk_dot);
+        Contacts {
+            train: t > 0.0,
+            seat: s > 0.0,
+        }
+    }
+
     /// Forces of `state` at excitation lift `xk` (mm) and excitation speed `xk_dot` (mm/s).
     #[inline]
     pub fn forces(&self, state: &[f64], xk: f64, xk_dot: f64) -> StateForces {
+        let c = self.contacts(state, xk, xk_dot);
+        let mut f = self.forces_in(state, xk, xk_dot, c);
+        // At a sign change the frozen forces are ±0; never report a pull.
+        f.train = f.train.max(0.0);
+        f.seat = f.seat.max(0.0);
+        f
+    }
+
+    /// Forces with the contacts held in `contacts`: a closed contact's linear spring and
+    /// damper force even where it would pull (the smooth continuation the integrator steps on
+    /// up to a located contact change), an open one's zero.
+    #[inline]
+    pub fn forces_in(
+        &self,
+        state: &[f64],
+        xk: f64,
+        xk_dot: f64,
+        contacts: Contacts,
+    ) -> StateForces {
         let d = self.dofs();
         let n = self.spring_masses;
         let (x, v) = (state[0], state[d]);
         let delta = xk + self.seat_offset - x;
-        let train = if delta > 0.0 {
-            (self.train_stiffness * delta + self.train_damping * (xk_dot - v)).max(0.0)
+        let train = if contacts.train {
+            self.train_stiffness * delta + self.train_damping * (xk_dot - v)
         } else {
             0.0
         };
-        let seat = if x < 0.0 {
-            (-self.seat_stiffness * x - self.seat_damping * v).max(0.0)
+        let seat = if contacts.seat {
+            -self.seat_stiffness * x - self.seat_damping * v
         } else {
             0.0
         };
@@ -397,10 +451,25 @@ impl Model {
     /// The time derivative of `state` into `out` at excitation `xk` (mm), `xk_dot` (mm/s).
     #[inline]
     pub fn derivative(&self, state: &[f64], xk: f64, xk_dot: f64, out: &mut [f64]) {
+        let c = self.contacts(state, xk, xk_dot);
+        self.derivative_in(state, xk, xk_dot, c, out);
+    }
+
+    /// The time derivative with the contacts held in `contacts` ([`Model::forces_in`]): smooth
+    /// in the state, which is what keeps RK4 at its order between located contact changes.
+    #[inline]
+    pub fn derivative_in(
+        &self,
+        state: &[f64],
+        xk: f64,
+        xk_dot: f64,
+        contacts: Contacts,
+        out: &mut [f64],
+    ) {
         let d = self.dofs();
         let n = self.spring_masses;
         let g = self.gravity_u * KILO;
-        let f = self.forces(state, xk, xk_dot);
+        let f = self.forces_in(state, xk, xk_dot, contacts);
         out[..d].copy_from_slice(&state[d..]);
         // The seat pushes the valve out of it (+u), the spring and the train as their names say.
         out[d] = (f.train - f.spring + f.seat) / self.valve_mass * KILO + g;

@@ -1,15 +1,24 @@
-//! Integration at constant cam speed until periodic, the accuracy check by step halving, and
-//! the figures of the periodic revolution.
+//! Integration at constant cam speed to the periodic response, the accuracy check by step
+//! halving between two periodic responses, and the figures of the periodic revolution.
+//!
+//! The periodic response is a fixed point of the revolution map `P` (the state at the
+//! revolution's start angle, integrated over one revolution): found by shooting — Anderson
+//! acceleration of `s ← P(s)`, a multisecant quasi-Newton method on `P(s) − s = 0` whose
+//! Jacobian comes from the differences of the revolutions already run — in a few revolutions
+//! where the plain iteration needs one per e-fold of the spring's surge decay.
 
 use super::input::DynamicsInput;
 use super::model::{Excitation, Model, KILO};
+use super::stepper::Stepper;
 use crate::loads::{omega_of_rpm, Extreme};
 use crate::KinematicsError;
+use nalgebra::{DMatrix, DVector};
+use std::collections::VecDeque;
 use std::f64::consts::TAU;
 
 /// Stability rule of the fixed-step RK4: the first time step keeps `ω_max·Δt ≤ 1` (ω_max from
 /// [`Model::frequency_bound`]; RK4 is stable to 2.78); the accuracy comes from the halving.
-const STEP_RULE: f64 = 1.0;
+const STEP_RULE: f64 = 2.0;
 
 /// Most RK4 steps one run may take (all revolutions and the halving checks): a bound on work
 /// for very low speeds or very stiff models.
@@ -87,15 +96,17 @@ pub struct DynamicsRun {
     pub contact_forces: Option<Vec<[f64; 3]>>,
     /// RK4 steps per output step.
     pub substeps: usize,
-    /// Revolutions integrated before the accuracy check.
+    /// Revolutions integrated in all (the shooting at every step size, each step's
+    /// revolutions at its own cost).
     pub revolutions: usize,
-    /// Largest change of the state over the last revolution of the periodic search (mm;
-    /// velocities per cam radian).
+    /// Largest change of the state over the reported revolution (mm; velocities per cam
+    /// radian): how far its start is from the fixed point of the revolution map.
     pub periodic_residual: f64,
     /// Whether the residual fell below the tolerance.
     pub periodic: bool,
-    /// Largest lift difference between the step and half the step over the last revolution,
-    /// mm (the figures come from the finer run).
+    /// Stated error of the lift, mm: the largest lift difference between the periodic
+    /// responses at the step and half the step, plus both responses' periodic residuals (the
+    /// figures come from the finer run).
     pub error_estimate: f64,
     /// Figures.
     pub summary: DynamicsSummary,
@@ -110,108 +121,263 @@ struct Record {
     seat: Vec<f64>,
     spring: Vec<f64>,
     surge: Vec<f64>,
-    /// (θ, velocity mm/s) where the valve meets the seat (x falls through 0).
+    /// (θ, velocity mm/s) where the valve meets the seat: the located closing of the seat
+    /// contact with the valve moving down.
     seat_down: Vec<(f64, f64)>,
     /// θ where the valve rises through the bounce threshold.
     lift_up: Vec<f64>,
 }
 
-struct Integrator<'a> {
-    model: &'a Model,
-    exc: &'a Excitation,
-    omega: f64,
-    k: [Vec<f64>; 4],
-    tmp: Vec<f64>,
+impl Record {
+    fn clear(&mut self) {
+        for v in [
+            &mut self.x,
+            &mut self.v,
+            &mut self.train,
+            &mut self.seat,
+            &mut self.spring,
+            &mut self.surge,
+        ] {
+            v.clear();
+        }
+        self.seat_down.clear();
+        self.lift_up.clear();
+    }
 }
 
-impl Integrator<'_> {
-    /// The excitation lift (mm) and speed (mm/s) at `theta`.
-    #[inline]
-    fn excitation(&self, theta: f64) -> (f64, f64) {
-        let (x, d1, _) = self.exc.at(theta);
-        (x, d1 * self.omega)
-    }
+/// An RK4 step size: `substeps` steps over `stride` grid steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Level {
+    stride: usize,
+    substeps: usize,
+}
 
-    /// One RK4 step of `dt` seconds from cam angle `theta`, where the excitation is `e0`;
-    /// returns the excitation at the step's end (the next step's start: the two middle stages
-    /// share theirs, so each step interpolates twice).
-    #[inline]
-    fn step(&mut self, theta: f64, dt: f64, state: &mut [f64], e0: (f64, f64)) -> (f64, f64) {
-        let dth = dt * self.omega;
-        let em = self.excitation(theta + 0.5 * dth);
-        let e1 = self.excitation(theta + dth);
-        let m = self.model;
-        m.derivative(state, e0.0, e0.1, &mut self.k[0]);
-        for (t, (s, k)) in self.tmp.iter_mut().zip(state.iter().zip(&self.k[0])) {
-            *t = s + 0.5 * dt * k;
-        }
-        m.derivative(&self.tmp, em.0, em.1, &mut self.k[1]);
-        for (t, (s, k)) in self.tmp.iter_mut().zip(state.iter().zip(&self.k[1])) {
-            *t = s + 0.5 * dt * k;
-        }
-        m.derivative(&self.tmp, em.0, em.1, &mut self.k[2]);
-        for (t, (s, k)) in self.tmp.iter_mut().zip(state.iter().zip(&self.k[2])) {
-            *t = s + dt * k;
-        }
-        m.derivative(&self.tmp, e1.0, e1.1, &mut self.k[3]);
-        let [k0, k1, k2, k3] = &self.k;
-        for (i, s) in state.iter_mut().enumerate() {
-            *s += dt / 6.0 * (k0[i] + 2.0 * k1[i] + 2.0 * k2[i] + k3[i]);
-        }
-        e1
-    }
+/// Most grid steps one RK4 step spans in the shooting's first, coarsest level.
+const MAX_STRIDE: usize = 8;
 
-    /// One revolution from grid point `start` with `substeps` RK4 steps per grid step.
-    fn revolution(
-        &mut self,
-        start: usize,
-        substeps: usize,
-        state: &mut [f64],
-        bounce: f64,
-        mut rec: Option<&mut Record>,
-    ) {
-        let n = self.exc.samples();
-        let h = self.exc.spacing();
-        let dt = h / substeps as f64 / self.omega;
-        let d = self.model.dofs();
-        let nodes = self.model.spring_masses;
-        for i in 0..n {
-            let theta_i = (start + i) as f64 * h;
-            if let Some(r) = rec.as_deref_mut() {
-                let (xk, d1, _) = self.exc.at(theta_i);
-                let f = self.model.forces(state, xk, d1 * self.omega);
-                let lift = state[0] - self.model.seat_offset;
-                let surge = (1..=nodes)
-                    .map(|j| (state[j] - lift * j as f64 / (nodes + 1) as f64).abs())
-                    .fold(0.0, f64::max);
-                r.x.push(state[0]);
-                r.v.push(state[d]);
-                r.train.push(f.train);
-                r.seat.push(f.seat);
-                r.spring.push(f.spring);
-                r.surge.push(surge);
+impl Level {
+    /// Half the step: half the stride down to one grid step, then twice the substeps.
+    fn finer(self) -> Level {
+        if self.stride > 1 {
+            Level {
+                stride: self.stride / 2,
+                substeps: self.substeps,
             }
-            let mut e = self.excitation(theta_i);
-            for s in 0..substeps {
-                let theta = theta_i + s as f64 * h / substeps as f64;
-                let (x0, v0) = (state[0], state[d]);
-                e = self.step(theta, dt, state, e);
-                if let Some(r) = rec.as_deref_mut() {
-                    let x1 = state[0];
-                    let dth = h / substeps as f64;
-                    if x0 >= 0.0 && x1 < 0.0 {
-                        let t = x0 / (x0 - x1);
-                        r.seat_down
-                            .push((theta + t * dth, v0 + t * (state[d] - v0)));
-                    }
-                    if x0 <= bounce && x1 > bounce {
-                        let t = (bounce - x0) / (x1 - x0);
-                        r.lift_up.push(theta + t * dth);
-                    }
+        } else {
+            Level {
+                stride: 1,
+                substeps: 2 * self.substeps,
+            }
+        }
+    }
+
+    /// The first level for `n` grid points when the stability rule allows `allowed` grid
+    /// steps per RK4 step: the largest power-of-two stride that fits and divides `n`, or the
+    /// substeps a grid step needs.
+    fn first(n: usize, allowed: f64) -> Level {
+        if allowed < 1.0 {
+            return Level {
+                stride: 1,
+                substeps: (1.0 / allowed).ceil() as usize,
+            };
+        }
+        let mut stride = 1;
+        while 2 * stride <= MAX_STRIDE && (2 * stride) as f64 <= allowed && n % (2 * stride) == 0 {
+            stride *= 2;
+        }
+        Level {
+            stride,
+            substeps: 1,
+        }
+    }
+
+    /// RK4 steps per revolution of `n` grid points.
+    fn steps(self, n: usize) -> usize {
+        n / self.stride * self.substeps
+    }
+}
+
+/// One revolution from grid point `start` at step `level`, from `state` (left at the
+/// revolution's end), recorded into `rec` at every `level.stride`-th grid point.
+fn revolution(
+    st: &mut Stepper,
+    start: usize,
+    level: Level,
+    state: &mut [f64],
+    bounce: f64,
+    rec: &mut Record,
+) {
+    rec.clear();
+    let (model, exc, omega) = (st.model, st.exc, st.omega);
+    let n = exc.samples();
+    let h = exc.spacing();
+    let substeps = level.substeps;
+    let span = h * level.stride as f64;
+    let dt = span / substeps as f64 / omega;
+    let d = model.dofs();
+    let nodes = model.spring_masses;
+    let mut c = st.contacts(state, start as f64 * h);
+    for i in (0..n).step_by(level.stride) {
+        let theta_i = (start + i) as f64 * h;
+        let mut e = st.excitation(theta_i);
+        let f = model.forces(state, e.0, e.1);
+        let lift = state[0] - model.seat_offset;
+        let surge = (1..=nodes)
+            .map(|j| (state[j] - lift * j as f64 / (nodes + 1) as f64).abs())
+            .fold(0.0, f64::max);
+        rec.x.push(state[0]);
+        rec.v.push(state[d]);
+        rec.train.push(f.train);
+        rec.seat.push(f.seat);
+        rec.spring.push(f.spring);
+        rec.surge.push(surge);
+        for s in 0..substeps {
+            let theta = theta_i + s as f64 * span / substeps as f64;
+            let x0 = state[0];
+            let seat_down = &mut rec.seat_down;
+            e = st.advance(theta, dt, state, &mut c, e, |ev| {
+                if ev.contact == 1 && ev.closed && ev.v < 0.0 {
+                    seat_down.push((ev.theta, ev.v));
                 }
+            });
+            let x1 = state[0];
+            if x0 <= bounce && x1 > bounce {
+                let t = (bounce - x0) / (x1 - x0);
+                rec.lift_up.push(theta + t * span / substeps as f64);
             }
         }
     }
+}
+
+/// Secant memory of the revolution map: differences of successive maps `ΔG` and residuals
+/// `ΔF` (velocities per cam radian), at most [`MEMORY`] of them.
+#[derive(Default)]
+struct Memory {
+    dg: VecDeque<Vec<f64>>,
+    df: VecDeque<Vec<f64>>,
+    last: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+/// Secant pairs Anderson acceleration keeps.
+const MEMORY: usize = 8;
+
+impl Memory {
+    /// Adds the map value `g` and residual `f` of the latest revolution.
+    fn push(&mut self, g: &[f64], f: &[f64]) {
+        if let Some((g0, f0)) = &self.last {
+            if self.dg.len() == MEMORY {
+                self.dg.pop_front();
+                self.df.pop_front();
+            }
+            self.dg
+                .push_back(g.iter().zip(g0).map(|(a, b)| a - b).collect());
+            self.df
+                .push_back(f.iter().zip(f0).map(|(a, b)| a - b).collect());
+        }
+        self.last = Some((g.to_vec(), f.to_vec()));
+    }
+
+    /// The next start: `g − ΔG·γ` with `γ` the least-squares fit `ΔF·γ ≈ f` (the plain `g`
+    /// without secant pairs or where the fit is singular).
+    fn next(&self, g: &[f64], f: &[f64]) -> Vec<f64> {
+        let m = self.df.len();
+        if m == 0 {
+            return g.to_vec();
+        }
+        let rows = f.len();
+        let a = DMatrix::from_fn(rows, m, |i, j| self.df[j][i]);
+        let svd = a.svd(true, true);
+        let smax = svd.singular_values.max();
+        let Ok(gamma) = svd.solve(&DVector::from_column_slice(f), 1e-12 * smax) else {
+            return g.to_vec();
+        };
+        let mut x = g.to_vec();
+        for (j, dg) in self.dg.iter().enumerate() {
+            for (xi, di) in x.iter_mut().zip(dg) {
+                *xi -= gamma[j] * di;
+            }
+        }
+        if x.iter().all(|v| v.is_finite()) {
+            x
+        } else {
+            g.to_vec()
+        }
+    }
+
+    /// Forgets the secant pairs (they described the map where it no longer is).
+    fn reset(&mut self) {
+        self.dg.clear();
+        self.df.clear();
+        self.last = None;
+    }
+}
+
+/// The periodic revolution of one step size.
+struct Periodic {
+    /// Its start state.
+    start: Vec<f64>,
+    /// Largest change of the state over the revolution (mm; velocities per cam radian).
+    residual: f64,
+    /// Revolutions run.
+    revolutions: usize,
+}
+
+/// `g − x` with velocities per cam radian.
+fn weighted(g: &[f64], x: &[f64], d: usize, omega: f64) -> Vec<f64> {
+    g.iter()
+        .zip(x)
+        .enumerate()
+        .map(|(i, (a, b))| if i < d { a - b } else { (a - b) / omega })
+        .collect()
+}
+
+/// Shooting for the periodic revolution from `init`: Anderson-accelerated `s ← P(s)` until
+/// `P(s) − s` falls below `target` (or `max_revs` revolutions), the last revolution (from the
+/// returned start) in `rec`. `mem` may hold secant pairs of a nearby map (the same model at
+/// another step): they are kept, their map values are not.
+#[allow(clippy::too_many_arguments)]
+fn periodic(
+    st: &mut Stepper,
+    start: usize,
+    level: Level,
+    init: &[f64],
+    target: f64,
+    max_revs: usize,
+    bounce: f64,
+    mem: &mut Memory,
+    rec: &mut Record,
+) -> Result<Periodic, ()> {
+    let d = st.model.dofs();
+    let omega = st.omega;
+    mem.last = None;
+    let mut x = init.to_vec();
+    let mut g = x.clone();
+    let mut prev = f64::INFINITY;
+    for rev in 1..=max_revs {
+        g.copy_from_slice(&x);
+        revolution(st, start, level, &mut g, bounce, rec);
+        if !g.iter().all(|v| v.is_finite()) {
+            return Err(());
+        }
+        let f = weighted(&g, &x, d, omega);
+        let r = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if r <= target || rev == max_revs {
+            return Ok(Periodic {
+                start: x,
+                residual: r,
+                revolutions: rev,
+            });
+        }
+        if r > prev {
+            // The extrapolation overshot (a contact changed between the revolutions the
+            // secants came from): start the memory again from here.
+            mem.reset();
+        }
+        prev = r;
+        mem.push(&g, &f);
+        x = mem.next(&g, &f);
+    }
+    unreachable!("the loop returns at max_revs ≥ 1")
 }
 
 /// The start of every revolution: the grid point in the middle of the longest stretch of
@@ -242,34 +408,25 @@ fn start_index(exc: &Excitation) -> usize {
     }
 }
 
-fn residual(a: &[f64], b: &[f64], d: usize, omega: f64) -> f64 {
-    a.iter()
-        .zip(b)
-        .enumerate()
-        .map(|(i, (x, y))| {
-            let r = (x - y).abs();
-            if i < d {
-                r
-            } else {
-                r / omega
-            }
-        })
-        .fold(0.0, f64::max)
-}
+/// The shooting's aim, as a fraction of the tolerance: the start state's own error then adds
+/// at most this fraction (over one minus the map's contraction) to the halving difference.
+const FIXED_POINT_AIM: f64 = 0.1;
 
-/// Integrates `model` driven by `exc` at `rpm` cam rpm until the response repeats from one
-/// revolution to the next, then checks the accuracy by halving the step; `threshold` (mm) is
-/// the duration threshold of the timing figures.
+/// Integrates `model` driven by `exc` at `rpm` cam rpm to its periodic response, then checks
+/// the accuracy by halving the step; `threshold` (mm) is the duration threshold of the timing
+/// figures.
 ///
 /// # Tolerance
 ///
-/// The reported revolution is the finer of two runs from the same periodic state, at `s` and
-/// `2s` RK4 steps per output step; the step is halved until their valve lifts differ by at
-/// most `input.tolerance` (mm) at every output point. With RK4's fourth order that difference
-/// is 15/16 of the coarse run's error and 15 times the fine run's; at the contact changes, where
-/// the forces have kinks, the order falls towards 1 and the difference still bounds the fine
-/// run's error. The response counts as periodic when no coordinate changes by more than the
-/// tolerance over a revolution (velocities per cam radian), at most `input.max_revolutions`.
+/// The reported revolution is the finer of two periodic responses, each the fixed point of
+/// its own step (`s` and `2s` RK4 steps per output step, the contact changes located, so both
+/// integrators are fourth order): the step is halved until their valve lifts differ by at most
+/// `input.tolerance` (mm) at every output point. That difference holds the start state's
+/// error as well as the error along the revolution; at fourth order it is 15 times the finer
+/// response's error. The shooting stops at a residual of 1 % of the tolerance; the stated
+/// error (`error_estimate`) is the difference plus both residuals. The response counts as
+/// periodic when the finer revolution map moves its start state by at most the tolerance
+/// (velocities per cam radian), within `input.max_revolutions` revolutions a step.
 ///
 /// # Errors
 ///
@@ -290,11 +447,9 @@ pub fn simulate(
     let omega = omega_of_rpm(rpm);
     let n = exc.samples();
     let h = exc.spacing();
-    let d = model.dofs();
     // In floating point: a hostile mass or stiffness may ask for more steps than usize holds.
-    let wanted = (h * model.frequency_bound(input) / (omega * STEP_RULE))
-        .ceil()
-        .max(1.0);
+    let raw = h * model.frequency_bound(input) / (omega * STEP_RULE);
+    let wanted = raw.ceil().max(1.0);
     if !(wanted * n as f64 * (input.max_revolutions + 3) as f64 <= MAX_STEPS) {
         return Err(KinematicsError::Dynamics {
             field: model.stiffest_field(input).into(),
@@ -308,81 +463,108 @@ pub fn simulate(
             ),
         });
     }
-    let mut substeps = wanted as usize;
+    let mut level = Level::first(n, 1.0 / raw);
     let start = start_index(exc);
     let bounce = input.bounce_threshold;
-    let mut it = Integrator {
-        model,
-        exc,
-        omega,
-        k: std::array::from_fn(|_| vec![0.0; 2 * d]),
-        tmp: vec![0.0; 2 * d],
-    };
-    let mut state = model.rest_state();
-    let mut rev_start = state.clone();
-    let mut revolutions = 0;
-    let mut periodic_residual = f64::INFINITY;
+    let target = input.tolerance * FIXED_POINT_AIM;
+    let max_revs = input.max_revolutions;
+    let mut st = Stepper::new(model, exc, omega);
+    let mut mem = Memory::default();
     let mut coarse = Record::default();
-    while revolutions < input.max_revolutions {
-        rev_start.copy_from_slice(&state);
-        coarse = Record::default();
-        it.revolution(start, substeps, &mut state, bounce, Some(&mut coarse));
-        revolutions += 1;
-        periodic_residual = residual(&state, &rev_start, d, omega);
-        if revolutions >= 2 && periodic_residual <= input.tolerance {
-            break;
-        }
-    }
-    let diverged = |s: &[f64]| !s.iter().all(|v| v.is_finite());
-    if diverged(&state) {
-        return Err(diverged_error(model, input, rpm));
-    }
-    let mut used = n * substeps * revolutions;
-    let (fine, estimate) = loop {
-        let mut s = rev_start.clone();
-        let mut fine = Record::default();
-        it.revolution(start, 2 * substeps, &mut s, bounce, Some(&mut fine));
-        used += 2 * n * substeps;
-        if diverged(&s) {
-            return Err(diverged_error(model, input, rpm));
-        }
-        let est = coarse
-            .x
-            .iter()
-            .zip(&fine.x)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        if est <= input.tolerance {
-            break (fine, est);
-        }
-        if (used + 4 * n * substeps) as f64 > MAX_STEPS {
+    let diverged = |_| diverged_error(model, input, rpm);
+    let mut c = periodic(
+        &mut st,
+        start,
+        level,
+        &model.rest_state(),
+        target,
+        max_revs,
+        bounce,
+        &mut mem,
+        &mut coarse,
+    )
+    .map_err(diverged)?;
+    let mut revolutions = c.revolutions;
+    let mut used = c.revolutions * level.steps(n);
+    loop {
+        let finer = level.finer();
+        if (used + max_revs * finer.steps(n)) as f64 > MAX_STEPS {
             return Err(KinematicsError::Dynamics {
                 field: "dynamics.tolerance".into(),
                 reason: format!(
-                    "{} mm not reached at {rpm} cam rpm within {MAX_STEPS:e} RK4 steps (step \
-                     halving still changes the lift by {est:.3e} mm at {} steps per {}°)",
+                    "{} mm not reached at {rpm} cam rpm within {MAX_STEPS:e} RK4 steps (at {} \
+                     steps per {}°)",
                     input.tolerance,
-                    2 * substeps,
+                    level.substeps,
                     h.to_degrees()
                 ),
             });
         }
+        let mut fine = Record::default();
+        let f = periodic(
+            &mut st, start, finer, &c.start, target, max_revs, bounce, &mut mem, &mut fine,
+        )
+        .map_err(diverged)?;
+        revolutions += f.revolutions;
+        used += f.revolutions * finer.steps(n);
+        // Compared where both recorded: every point of the coarser level.
+        let ratio = fine.x.len() / coarse.x.len().max(1);
+        let diff = coarse
+            .x
+            .iter()
+            .enumerate()
+            .map(|(j, a)| (a - fine.x[j * ratio]).abs())
+            .fold(0.0, f64::max);
+        let estimate = diff + c.residual + f.residual;
+        level = finer;
+        if level.stride == 1 && estimate <= input.tolerance {
+            return Ok(finish(
+                model,
+                exc,
+                rpm,
+                omega,
+                start,
+                input,
+                threshold,
+                &fine,
+                &f,
+                level.substeps,
+                revolutions,
+                estimate,
+            ));
+        }
         coarse = fine;
-        substeps *= 2;
-    };
-    // The finer run starts from the coarse periodic state; its own change over the revolution
-    // also holds the coarse-to-fine difference (the error estimate), so periodicity is judged
-    // on the revolutions that found it.
-    let final_residual = periodic_residual;
+        c = f;
+    }
+}
+
+/// The run from the finer periodic revolution `rec` (from `p.start`).
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    model: &Model,
+    exc: &Excitation,
+    rpm: f64,
+    omega: f64,
+    start: usize,
+    input: &DynamicsInput,
+    threshold: f64,
+    rec: &Record,
+    p: &Periodic,
+    substeps: usize,
+    revolutions: usize,
+    estimate: f64,
+) -> DynamicsRun {
+    let n = exc.samples();
+    let h = exc.spacing();
     let cam_angle: Vec<f64> = (0..n).map(|i| (start + i) as f64 * h).collect();
     let kinematic_lift: Vec<f64> = (0..n).map(|i| exc.lift_at(start + i)).collect();
-    let lift: Vec<f64> = fine.x.iter().map(|x| x - model.seat_offset).collect();
+    let lift: Vec<f64> = rec.x.iter().map(|x| x - model.seat_offset).collect();
     let contact_forces = exc.contacts.as_ref().map(|c| {
         (0..n)
             .map(|i| {
                 let cd = &c[(start + i) % n];
                 let rigid = cd.split.at(omega);
-                let dp = fine.train[i] - rigid.pad;
+                let dp = rec.train[i] - rigid.pad;
                 [
                     rigid.cam + dp * cd.response.cam,
                     rigid.eccentric + dp * cd.response.eccentric,
@@ -397,16 +579,16 @@ pub fn simulate(
         cam_angle,
         kinematic_lift,
         lift,
-        velocity: fine.v.iter().map(|v| v / KILO).collect(),
-        train_force: fine.train.clone(),
-        seat_force: fine.seat.clone(),
-        spring_force: fine.spring.clone(),
-        surge: fine.surge.clone(),
+        velocity: rec.v.iter().map(|v| v / KILO).collect(),
+        train_force: rec.train.clone(),
+        seat_force: rec.seat.clone(),
+        spring_force: rec.spring.clone(),
+        surge: rec.surge.clone(),
         contact_forces,
-        substeps: 2 * substeps,
+        substeps,
         revolutions,
-        periodic_residual: final_residual,
-        periodic: final_residual <= input.tolerance,
+        periodic_residual: p.residual,
+        periodic: p.residual <= input.tolerance,
         error_estimate: estimate,
         summary: DynamicsSummary {
             max_kinematic_lift: 0.0,
@@ -426,14 +608,14 @@ pub fn simulate(
             min_contact: None,
         },
     };
-    run.summary = summarise(&run, &fine, threshold, input.bounce_threshold);
-    Ok(run)
+    run.summary = summarise(&run, rec, threshold, input.bounce_threshold);
+    run
 }
 
 /// One revolution of `model` driven by `exc` at `rpm` from grid point 0 with `substeps` RK4
-/// steps per grid step, starting from `state` (which it leaves at the end): the state at every
-/// grid point before its step. The building block of [`simulate`], for closed-form checks and
-/// the benchmark.
+/// steps per grid step (the contact changes located), starting from `state` (which it leaves
+/// at the end): the state at every grid point before its step. The building block of
+/// [`simulate`], for closed-form checks and the benchmark.
 pub fn integrate_revolution(
     model: &Model,
     exc: &Excitation,
@@ -442,23 +624,18 @@ pub fn integrate_revolution(
     state: &mut [f64],
 ) -> Vec<Vec<f64>> {
     let omega = omega_of_rpm(rpm);
-    let d = model.dofs();
-    let mut it = Integrator {
-        model,
-        exc,
-        omega,
-        k: std::array::from_fn(|_| vec![0.0; 2 * d]),
-        tmp: vec![0.0; 2 * d],
-    };
+    let mut st = Stepper::new(model, exc, omega);
     let h = exc.spacing();
     let substeps = substeps.max(1);
     let dt = h / substeps as f64 / omega;
+    let mut c = st.contacts(state, 0.0);
     let mut out = Vec::with_capacity(exc.samples());
     for i in 0..exc.samples() {
         out.push(state.to_vec());
-        let mut e = it.excitation(i as f64 * h);
+        let mut e = st.excitation(i as f64 * h);
         for s in 0..substeps {
-            e = it.step((i as f64 + s as f64 / substeps as f64) * h, dt, state, e);
+            let theta = (i as f64 + s as f64 / substeps as f64) * h;
+            e = st.advance(theta, dt, state, &mut c, e, |_| {});
         }
     }
     out
