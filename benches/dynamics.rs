@@ -21,24 +21,22 @@ fn bench(c: &mut Criterion) {
     let mech = Mechanism::from_design(&loaded.synthesize().expect("synthesis"));
     let ks = Kinetostatics::new(&mech, &loads.input).expect("valid loads");
     let input = DynamicsInput::default();
-    let dynamics = Dynamics::new(ks, input, 100f64.to_radians()).expect("model");
-    let exc = dynamics
-        .excitation(100f64.to_radians())
-        .expect("excitation");
-    let model = dynamics.model();
+    let dynamics = Dynamics::new(ks, input).expect("model");
+    let at = dynamics.at(100f64.to_radians()).expect("phase model");
+    let (exc, model) = (&at.excitation, &at.model);
     let mut g = c.benchmark_group("dynamics_run");
     g.throughput(Throughput::Elements(3600));
     g.bench_function("one_revolution_0.1deg_2500rpm", |b| {
         b.iter(|| {
             let mut s = model.rest_state();
-            integrate_revolution(model, &exc, black_box(2500.0), 1, &mut s);
+            integrate_revolution(model, exc, black_box(2500.0), 1, &mut s);
             s[0]
         })
     });
     g.sample_size(20);
     g.bench_function("periodic_run_2500rpm", |b| {
         b.iter(|| {
-            simulate(model, &exc, black_box(2500.0), &input, 0.3)
+            simulate(model, exc, black_box(2500.0), &input, 0.3)
                 .expect("run")
                 .summary
                 .lift_loss

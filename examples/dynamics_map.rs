@@ -15,14 +15,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let loads = loaded.loads()?.ok_or("the reference has [loads]")?;
     let mech = Mechanism::from_design(&loaded.synthesize()?);
     let ks = Kinetostatics::new(&mech, &loads.input)?;
-    let dynamics = Dynamics::new(ks, DynamicsInput::default(), 100f64.to_radians())?;
-    if let Some(p) = dynamics.stiffness() {
+    let dynamics = Dynamics::new(ks, DynamicsInput::default())?;
+    // The train stiffness is derived at each phase from its own positions.
+    if let Some(p) = dynamics.at(100f64.to_radians())?.stiffness {
         println!(
-            "train stiffness {:.0} N/mm at the valve (contacts {:.0?} N/mm, ratios {:.3?})",
+            "train stiffness at phase 100°: {:.0} N/mm at the valve (contacts {:.0?} N/mm, ratios {:.3?})",
             p.reduced, p.contacts, p.ratios
         );
     }
-    let surge = dynamics.model().surge_frequencies();
+    let surge = dynamics.surge_frequencies();
     println!(
         "first surge mode {:.1} Hz",
         surge.first().copied().unwrap_or(f64::NAN)

@@ -86,8 +86,7 @@ pub fn run(spec: &Path, output: &Path, flags: &Flags) -> Result<ExitCode, AppErr
         e => AppError::from(e),
     };
     let ks = Kinetostatics::new(&mech, &loads.input).map_err(located)?;
-    let reference = settings.phases_deg.first().copied().unwrap_or(0.0);
-    let dyn_model = Dynamics::new(ks, dynamics.input, reference.to_radians()).map_err(located)?;
+    let dyn_model = Dynamics::new(ks, dynamics.input).map_err(located)?;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let fam = DynamicsFamily::compute(
         &dyn_model,
@@ -107,10 +106,9 @@ pub fn run(spec: &Path, output: &Path, flags: &Flags) -> Result<ExitCode, AppErr
             );
         }
     }
-    let k = dyn_model.model().train_stiffness;
-    let surge = dyn_model.model().surge_frequencies().first().copied();
-    let text = summary_text(&fam, swept, k, dyn_model.stiffness(), surge);
-    let json = summary_json(&fam, swept, k, surge);
+    let surge = dyn_model.surge_frequencies().first().copied();
+    let text = summary_text(&fam, swept, surge);
+    let json = summary_json(&fam, swept, surge);
     out.add(output.join("dynamics.txt"), text.clone());
     out.add(output.join("dynamics.json"), json.clone());
     let written = commit(out)?;

@@ -1,7 +1,7 @@
 //! Valve-train dynamics (docs/dynamics.md) as text, CSV and JSON: the summary `hvvt dynamics`
 //! prints per phase and speed, the per-run table and the JSON document.
 
-use hvvt_kinematics::dynamics::{DynamicsFamily, DynamicsRun, StiffnessParts};
+use hvvt_kinematics::dynamics::{DynamicsFamily, DynamicsRun};
 use hvvt_kinematics::Swept;
 use serde_json::{json, Value};
 
@@ -68,22 +68,34 @@ fn separated_deg(run: &DynamicsRun) -> f64 {
         .fold(0.0, |a, b| a + b)
 }
 
-/// The summary `hvvt dynamics` prints: the model's stiffness and surge frequency, then one row
-/// per phase and speed.
-pub fn summary_text(
-    fam: &DynamicsFamily,
-    swept: Swept,
-    train_stiffness: f64,
-    parts: Option<&StiffnessParts>,
-    surge_hz: Option<f64>,
-) -> String {
-    let mut out = match parts {
-        Some(p) => format!(
-            "train stiffness {train_stiffness:.0} N/mm at the valve (derived: contacts cam {:.0}, eccentric {:.0}, rocker {:.0}, pad {:.0} N/mm; rocker {:.0}, lever {:.0} N/mm)\n",
-            p.contacts[0], p.contacts[1], p.contacts[2], p.contacts[3], p.rocker, p.lever
-        ),
-        None => format!("train stiffness {train_stiffness:.0} N/mm at the valve (given)\n"),
-    };
+/// The train stiffness line(s): one number when given, else the derivation at each phase.
+fn stiffness_lines(fam: &DynamicsFamily, swept: Swept) -> String {
+    let mut out = String::new();
+    let name = swept.name();
+    for ((p, k), parts) in fam
+        .phases_deg
+        .iter()
+        .zip(&fam.train_stiffness)
+        .zip(&fam.stiffness_parts)
+    {
+        match parts {
+            Some(q) => out += &format!(
+                "train stiffness {k:.0} N/mm at the valve, {name} {p:.2}° (derived at cam {:.1}°: contacts cam {:.0}, eccentric {:.0}, rocker {:.0}, pad {:.0} N/mm; rocker {:.0}, lever {:.0} N/mm)\n",
+                q.at_deg, q.contacts[0], q.contacts[1], q.contacts[2], q.contacts[3], q.rocker, q.lever
+            ),
+            None => {
+                out += &format!("train stiffness {k:.0} N/mm at the valve (given)\n");
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// The summary `hvvt dynamics` prints: the model's stiffness (at each phase when derived) and
+/// surge frequency, then one row per phase and speed.
+pub fn summary_text(fam: &DynamicsFamily, swept: Swept, surge_hz: Option<f64>) -> String {
+    let mut out = stiffness_lines(fam, swept);
     match surge_hz {
         Some(f) => out += &format!("first spring surge mode {f:.1} Hz (fixed-fixed)\n"),
         None => out += "massless valve spring (no surge modes)\n",
@@ -138,24 +150,25 @@ fn num(x: f64) -> Value {
     }
 }
 
-/// The dynamics as JSON: `{"sweep", "train_stiffness_n_mm", "surge_hz", "runs": [{"angle_deg",
-/// "rpm", "max_lift_mm", "max_kinematic_lift_mm", "lift_loss_mm", "opening_shift_deg",
+/// The dynamics as JSON: `{"sweep", "surge_hz", "runs": [{"angle_deg", "train_stiffness_n_mm"
+/// (at that phase), "rpm", "max_lift_mm", "max_kinematic_lift_mm", "lift_loss_mm", "opening_shift_deg",
 /// "closing_shift_deg", "event_separation_deg", "separations": [{"start_deg", "end_deg"}], "seating_velocity_m_s",
 /// "seating_at_deg", "bounces", "bounce_height_mm", "surge_amplitude_mm", "min_contact_n":
 /// {cam, eccentric, rocker}, "error_estimate_mm", "periodic_residual", "periodic",
 /// "revolutions", "substeps"}]}`; `null` where absent.
-pub fn summary_json(
-    fam: &DynamicsFamily,
-    swept: Swept,
-    train_stiffness: f64,
-    surge_hz: Option<f64>,
-) -> String {
+pub fn summary_json(fam: &DynamicsFamily, swept: Swept, surge_hz: Option<f64>) -> String {
     let mut runs = Vec::new();
-    for (p, rs) in fam.phases_deg.iter().zip(&fam.runs) {
+    for ((p, rs), k) in fam
+        .phases_deg
+        .iter()
+        .zip(&fam.runs)
+        .zip(&fam.train_stiffness)
+    {
         for r in rs {
             let s = &r.summary;
             runs.push(json!({
                 "angle_deg": p,
+                "train_stiffness_n_mm": num(*k),
                 "rpm": r.rpm,
                 "max_lift_mm": num(s.max_lift.value),
                 "max_kinematic_lift_mm": num(s.max_kinematic_lift),
@@ -184,7 +197,6 @@ pub fn summary_json(
     }
     let doc = json!({
         "sweep": swept.name(),
-        "train_stiffness_n_mm": num(train_stiffness),
         "surge_hz": surge_hz.map(num),
         "runs": runs,
     });

@@ -763,8 +763,7 @@ impl Evaluation {
     ) -> Result<crate::dynamics::DynamicsFamily, KinematicsError> {
         use crate::dynamics::{Dynamics, DynamicsFamily};
         let ks = crate::loads::Kinetostatics::new(&self.mech, loads)?;
-        let reference = self.phases_deg.first().copied().unwrap_or(0.0).to_radians();
-        let dynamics = Dynamics::new(ks, *input, reference)?;
+        let dynamics = Dynamics::new(ks, *input)?;
         let fam = DynamicsFamily::compute(
             &dynamics,
             &self.phases_deg,

@@ -1,8 +1,11 @@
-//! The dynamics over phases and speeds, in parallel over phases.
+//! The dynamics over phases and speeds, every run in parallel (rayon's work stealing), the
+//! results in phase-then-speed order.
 
-use super::run::{simulate, DynamicsRun};
-use super::Dynamics;
+use super::run::DynamicsRun;
+use super::stiffness::StiffnessParts;
+use super::{Dynamics, PhaseDynamics};
 use crate::KinematicsError;
+use rayon::prelude::*;
 
 /// Periodic revolutions at every phase and speed.
 #[derive(Clone, Debug, PartialEq)]
@@ -11,17 +14,23 @@ pub struct DynamicsFamily {
     pub phases_deg: Vec<f64>,
     /// Cam speeds, rpm.
     pub speeds_rpm: Vec<f64>,
+    /// Train stiffness at the valve at each phase, N/mm (given, or derived at that phase).
+    pub train_stiffness: Vec<f64>,
+    /// How it was derived at each phase (`None` when given).
+    pub stiffness_parts: Vec<Option<StiffnessParts>>,
     /// Runs, phase-major: `runs[p][s]`.
     pub runs: Vec<Vec<DynamicsRun>>,
 }
 
 impl DynamicsFamily {
-    /// Every phase (degrees) at every speed (cam rpm), on up to `threads` threads (phases are
-    /// independent: each builds its excitation once and runs its speeds on it).
+    /// Every phase (degrees) at every speed (cam rpm) on up to `threads` threads: first each
+    /// phase's model, then every (phase, speed) run, each on whichever thread is free. Each
+    /// run depends only on its phase and speed, so the family is the same on any number of
+    /// threads.
     ///
     /// # Errors
     ///
-    /// The first failed run, in phase then speed order.
+    /// The first failed run, in phase then speed order; a thread pool that cannot start.
     pub fn compute(
         dynamics: &Dynamics,
         phases_deg: &[f64],
@@ -29,38 +38,36 @@ impl DynamicsFamily {
         threshold: f64,
         threads: usize,
     ) -> Result<DynamicsFamily, KinematicsError> {
-        let one = |p: f64| -> Result<Vec<DynamicsRun>, KinematicsError> {
-            let exc = dynamics.excitation(p.to_radians())?;
-            speeds_rpm
-                .iter()
-                .map(|&rpm| simulate(dynamics.model(), &exc, rpm, dynamics.input(), threshold))
-                .collect()
-        };
-        let threads = threads.clamp(1, phases_deg.len().max(1));
-        let mut results: Vec<Option<Result<Vec<DynamicsRun>, KinematicsError>>> =
-            vec![None; phases_deg.len()];
-        std::thread::scope(|s| {
-            let chunks = results.chunks_mut(phases_deg.len().div_ceil(threads).max(1));
-            let mut offset = 0;
-            for chunk in chunks {
-                let start = offset;
-                offset += chunk.len();
-                let one = &one;
-                s.spawn(move || {
-                    for (k, slot) in chunk.iter_mut().enumerate() {
-                        *slot = Some(one(phases_deg[start + k]));
-                    }
-                });
-            }
-        });
-        let runs = results
-            .into_iter()
-            .map(|r| r.unwrap_or_else(|| Ok(Vec::new())))
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(DynamicsFamily {
-            phases_deg: phases_deg.to_vec(),
-            speeds_rpm: speeds_rpm.to_vec(),
-            runs,
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.max(1))
+            .build()
+            .map_err(|e| KinematicsError::Dynamics {
+                field: "threads".into(),
+                reason: format!("cannot start the thread pool: {e}"),
+            })?;
+        pool.install(|| {
+            let models = phases_deg
+                .par_iter()
+                .map(|p| dynamics.at(p.to_radians()))
+                .collect::<Result<Vec<PhaseDynamics>, _>>()?;
+            let pairs: Vec<(usize, f64)> = (0..models.len())
+                .flat_map(|p| speeds_rpm.iter().map(move |&s| (p, s)))
+                .collect();
+            let flat = pairs
+                .par_iter()
+                .map(|&(p, rpm)| models[p].run(rpm, dynamics.input(), threshold))
+                .collect::<Result<Vec<DynamicsRun>, _>>()?;
+            let mut it = flat.into_iter();
+            let runs = (0..models.len())
+                .map(|_| it.by_ref().take(speeds_rpm.len()).collect())
+                .collect();
+            Ok(DynamicsFamily {
+                phases_deg: phases_deg.to_vec(),
+                speeds_rpm: speeds_rpm.to_vec(),
+                train_stiffness: models.iter().map(|m| m.model.train_stiffness).collect(),
+                stiffness_parts: models.iter().map(|m| m.stiffness).collect(),
+                runs,
+            })
         })
     }
 }

@@ -35,51 +35,68 @@ pub use stiffness::{derive_train_stiffness, line_contact_stiffness, StiffnessPar
 use crate::loads::Kinetostatics;
 use crate::KinematicsError;
 
-/// The dynamics of one mechanism with its loads and dynamics input: the model resolved once,
-/// runs at any phase and speed.
+/// The dynamics of one mechanism with its loads and dynamics input: the input checked once,
+/// runs at any phase and speed. A derived train stiffness is derived at each phase from that
+/// phase's own positions ([`Dynamics::at`]), so a phase's result never depends on which other
+/// phases are run.
 #[derive(Clone, Debug)]
 pub struct Dynamics<'a> {
     ks: Kinetostatics<'a>,
     input: DynamicsInput,
-    model: Model,
-    stiffness: Option<StiffnessParts>,
+    /// The model at the given train stiffness, or at 1 N/mm to be replaced per phase: its
+    /// masses, spring and seat do not depend on the phase.
+    base: Model,
 }
 
-impl<'a> Dynamics<'a> {
-    /// Resolves the model: the train stiffness as given, or derived at `reference_phase`
-    /// (radians) from the contacts and the rocker and lever stiffness.
+/// The model of one phase: its excitation, its train stiffness and the model built on it.
+#[derive(Clone, Debug)]
+pub struct PhaseDynamics {
+    /// The phase (or control angle), radians.
+    pub phase: f64,
+    /// The kinematic excitation at the phase.
+    pub excitation: Excitation,
+    /// The model with the phase's train stiffness.
+    pub model: Model,
+    /// How the train stiffness was derived at this phase (`None` when given).
+    pub stiffness: Option<StiffnessParts>,
+}
+
+impl PhaseDynamics {
+    /// The periodic revolution at `rpm` (cam rpm), with `threshold` (mm) for the timing
+    /// figures.
     ///
     /// # Errors
     ///
-    /// An invalid loads or dynamics input; a failed solve while deriving the stiffness.
+    /// As [`simulate`].
+    pub fn run(
+        &self,
+        rpm: f64,
+        input: &DynamicsInput,
+        threshold: f64,
+    ) -> Result<DynamicsRun, KinematicsError> {
+        simulate(&self.model, &self.excitation, rpm, input, threshold)
+    }
+}
+
+impl<'a> Dynamics<'a> {
+    /// Checks the input and resolves what does not depend on the phase.
+    ///
+    /// # Errors
+    ///
+    /// An invalid loads or dynamics input.
     pub fn new(
         ks: Kinetostatics<'a>,
         input: DynamicsInput,
-        reference_phase: f64,
     ) -> Result<Dynamics<'a>, KinematicsError> {
         input.validate()?;
-        let (k, stiffness) = match input.train {
-            input::TrainStiffness::Given { stiffness } => (stiffness, None),
-            input::TrainStiffness::Derived { rocker, lever } => {
-                let parts =
-                    derive_train_stiffness(&ks, reference_phase, input.step, rocker, lever)?;
-                (parts.reduced, Some(parts))
-            }
+        let k = match input.train {
+            TrainStiffness::Given { stiffness } => stiffness,
+            TrainStiffness::Derived { .. } => input::MIN_STIFFNESS,
         };
         let l = &ks.mechanism().layout;
         let g = ks.input().gravity.map_or(0.0, |g| g.dot(l.valve_direction));
-        let model = Model::new(&ks.input().valve, g, &input, k)?;
-        Ok(Dynamics {
-            ks,
-            input,
-            model,
-            stiffness,
-        })
-    }
-
-    /// The resolved model.
-    pub fn model(&self) -> &Model {
-        &self.model
+        let base = Model::new(&ks.input().valve, g, &input, k)?;
+        Ok(Dynamics { ks, input, base })
     }
 
     /// The dynamics input.
@@ -87,9 +104,10 @@ impl<'a> Dynamics<'a> {
         &self.input
     }
 
-    /// How the train stiffness was derived (`None` when given).
-    pub fn stiffness(&self) -> Option<&StiffnessParts> {
-        self.stiffness.as_ref()
+    /// The valve spring's fixed–fixed surge frequencies, Hz ([`Model::surge_frequencies`]; they
+    /// do not depend on the phase).
+    pub fn surge_frequencies(&self) -> Vec<f64> {
+        self.base.surge_frequencies()
     }
 
     /// The excitation at `phase` (radians).
@@ -101,24 +119,42 @@ impl<'a> Dynamics<'a> {
         Excitation::kinematic(&self.ks, phase, self.input.step)
     }
 
+    /// The model at `phase` (radians): the excitation and the train stiffness, given or
+    /// derived at this phase's largest kinematic lift.
+    ///
+    /// # Errors
+    ///
+    /// A failed contact solve; a train stiffness that cannot be derived.
+    pub fn at(&self, phase: f64) -> Result<PhaseDynamics, KinematicsError> {
+        let excitation = self.excitation(phase)?;
+        let (model, stiffness) = match self.input.train {
+            TrainStiffness::Given { .. } => (self.base.clone(), None),
+            TrainStiffness::Derived { rocker, lever } => {
+                let parts =
+                    derive_train_stiffness(&self.ks, phase, self.input.step, rocker, lever)?;
+                (self.base.with_train_stiffness(parts.reduced)?, Some(parts))
+            }
+        };
+        Ok(PhaseDynamics {
+            phase,
+            excitation,
+            model,
+            stiffness,
+        })
+    }
+
     /// The periodic revolution at `phase` (radians) and `rpm` (cam rpm), with `threshold` (mm)
     /// for the timing figures.
     ///
     /// # Errors
     ///
-    /// As [`Dynamics::excitation`] and [`simulate`].
+    /// As [`Dynamics::at`] and [`simulate`].
     pub fn run(
         &self,
         phase: f64,
         rpm: f64,
         threshold: f64,
     ) -> Result<DynamicsRun, KinematicsError> {
-        simulate(
-            &self.model,
-            &self.excitation(phase)?,
-            rpm,
-            &self.input,
-            threshold,
-        )
+        self.at(phase)?.run(rpm, &self.input, threshold)
     }
 }

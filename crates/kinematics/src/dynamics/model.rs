@@ -289,6 +289,27 @@ impl Model {
         })
     }
 
+    /// The same model with train stiffness `k` (N/mm) and the train damping at the same
+    /// ratio.
+    ///
+    /// # Errors
+    ///
+    /// A stiffness out of range.
+    pub fn with_train_stiffness(&self, k: f64) -> Result<Model, KinematicsError> {
+        if !(k.is_finite() && k >= super::input::MIN_STIFFNESS) {
+            return Err(KinematicsError::Dynamics {
+                field: "dynamics.train_stiffness".into(),
+                reason: format!("must be finite and ≥ 1 N/mm, got {k}"),
+            });
+        }
+        let zeta = self.train_damping / damping(1.0, self.train_stiffness, self.valve_mass);
+        Ok(Model {
+            train_stiffness: k,
+            train_damping: damping(zeta, k, self.valve_mass),
+            ..self.clone()
+        })
+    }
+
     /// Length of the state vector: positions then velocities of the valve and the n nodes.
     pub fn dofs(&self) -> usize {
         self.spring_masses + 1

@@ -3,6 +3,7 @@
 //! conservation without damping, low-speed convergence to the static deflection, and the rigid
 //! limit against the loads limit speed.
 
+use super::stepper::Stepper;
 use super::*;
 use crate::loads::tests::{reference_design, reference_loads};
 use crate::loads::{omega_of_rpm, Kinetostatics, LoadsInput, SpringCurve, ValveTrain};
@@ -336,10 +337,10 @@ fn rigid_limit_separates_at_the_loads_limit_speed() {
         max_revolutions: 10,
         bounce_threshold: 1e-3,
     };
-    let dynamics = Dynamics::new(k, input, phase).expect("model");
-    let exc = dynamics.excitation(phase).expect("excitation");
+    let dynamics = Dynamics::new(k, input).expect("model");
+    let at = dynamics.at(phase).expect("excitation");
     let min_ecc = |rpm: f64| {
-        let run = simulate(dynamics.model(), &exc, rpm, &input, 0.3).expect("run");
+        let run = at.run(rpm, &input, 0.3).expect("run");
         run.summary.min_contact.expect("contacts")[1].value
     };
     let (mut lo, mut hi) = (2000.0, 3500.0);
@@ -437,4 +438,155 @@ fn derived_stiffness_is_the_series_of_its_parts() {
     let delta = f / (PI * 6.0 * e) * (2.0 / 3.0 + (20.0 / a).ln() + (200.0 / a).ln());
     let by_hand = f / delta;
     assert!((line_contact_stiffness(f, 6.0, 10.0, 100.0, e) - by_hand).abs() < 1e-6 * by_hand);
+}
+
+/// A valve in free flight on its spring (no preload, so its rest is on the geometric seat,
+/// where the train at zero lift just touches it) falls onto a damped seat. Closed forms: the
+/// impact velocity `−ω_f·A` and time `π/(2ω_f)` of the free harmonic motion about the seat,
+/// then the damped SDOF with seat and train springs in parallel, where the seat damper's force
+/// jumps from 0 to `c_s·|v|` at the impact. With the contact changes located, all three
+/// converge at RK4's fourth order.
+#[test]
+fn free_flight_impact_and_seat_damper_match_the_closed_forms() {
+    let (mass, rate, k_t) = (0.06, 30.0, 4000.0);
+    let input = DynamicsInput {
+        train: TrainStiffness::Given { stiffness: k_t },
+        train_damping: 0.0,
+        spring_masses: 0,
+        spring_damping: 0.0,
+        seat_stiffness: 50_000.0,
+        seat_damping: 0.3,
+        ..DynamicsInput::default()
+    };
+    let m = Model::new(&valve(mass, 0.0, rate), 0.0, &input, k_t).expect("model");
+    assert_eq!(m.seat_offset, 0.0);
+    let exc = Excitation::from_fn(360, |_| (0.0, 0.0, 0.0));
+    let x0 = 2.0;
+    let w_f = (rate * 1e3 / mass).sqrt();
+    let t_imp = 0.5 * PI / w_f;
+    let v_imp = -w_f * x0;
+    // On the seat: m ẍ + c_s ẋ + (k_s + k + k_t) x = 0 from x = 0, ẋ = v_imp.
+    let k_all = (input.seat_stiffness + rate + k_t) * 1e3;
+    let w = (k_all / mass).sqrt();
+    let zeta = m.seat_damping * 1e3 / (2.0 * (k_all * mass).sqrt());
+    let wd = w * (1.0 - zeta * zeta).sqrt();
+    let t_seat = 0.5 * PI / wd; // a quarter of a damped period: still pressed on the seat
+    let b = v_imp / wd;
+    let x = |t: f64| (-zeta * w * t).exp() * b * (wd * t).sin();
+    let t_end = t_imp + t_seat;
+    let errors = |steps: usize| {
+        let omega = 10.0;
+        let mut st = Stepper::new(&m, &exc, omega);
+        let mut state = vec![x0, 0.0];
+        let mut c = st.contacts(&state, 0.0);
+        assert_eq!((c.train, c.seat), (false, false), "starts in free flight");
+        let dt = t_end / steps as f64;
+        let mut impact = None;
+        let mut e = st.excitation(0.0);
+        for i in 0..steps {
+            e = st.advance(i as f64 * dt * omega, dt, &mut state, &mut c, e, |ev| {
+                if ev.contact == 1 && ev.closed {
+                    impact.get_or_insert((ev.theta / omega, ev.v));
+                }
+            });
+        }
+        let (t, v) = impact.expect("the valve meets the seat");
+        assert!(
+            c.seat && c.train && state[0] < 0.0,
+            "on the seat at the end"
+        );
+        [
+            (t - t_imp).abs() / t_imp,
+            (v - v_imp).abs() / v_imp.abs(),
+            (state[0] - x(t_seat)).abs() / b.abs(),
+        ]
+    };
+    let coarse = errors(400);
+    let fine = errors(800);
+    for (k, name) in ["impact time", "impact velocity", "position on the seat"]
+        .iter()
+        .enumerate()
+    {
+        assert!(fine[k] < 1e-6, "{name}: relative error {:e}", fine[k]);
+        let order = (coarse[k] / fine[k]).log2();
+        assert!(
+            order > 3.5 || fine[k] < 1e-12,
+            "{name}: observed order {order:.2} ({:e} → {:e})",
+            coarse[k],
+            fine[k]
+        );
+    }
+}
+
+/// The reference at phase 100° and the weak-spring variant (80 N + 10 N/mm, bouncing at
+/// 2000 rpm): the stated error of a run at the default tolerance bounds its true error,
+/// measured against a run at 1e-7 mm; both responses are periodic (judged on the model, the
+/// integrator no longer cycles), and the seating velocity agrees to the stated error's order.
+#[test]
+fn stated_error_bounds_the_true_error() {
+    let mut weak = loads().clone();
+    weak.valve.spring = SpringCurve::Linear {
+        preload: 80.0,
+        rate: 10.0,
+    };
+    let input = DynamicsInput::default();
+    let truth = DynamicsInput {
+        tolerance: MIN_TOLERANCE,
+        ..input
+    };
+    let phase = 100f64.to_radians();
+    for (what, l, rpm) in [
+        ("reference", loads(), 2500.0),
+        ("weak spring", &weak, 2000.0),
+    ] {
+        let k = Kinetostatics::new(mechanism(), l).expect("loads");
+        let at = Dynamics::new(k, input)
+            .expect("model")
+            .at(phase)
+            .expect("phase");
+        let run = at.run(rpm, &input, 0.3).expect("run");
+        let reference = at.run(rpm, &truth, 0.3).expect("reference run");
+        let err = run
+            .lift
+            .iter()
+            .zip(&reference.lift)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            err <= run.error_estimate && run.error_estimate <= input.tolerance,
+            "{what}: true error {err:e} mm, stated {:e}",
+            run.error_estimate
+        );
+        assert!(run.periodic && reference.periodic, "{what}: periodic");
+        let seat = |r: &DynamicsRun| r.summary.seating_velocity.expect("seats").value;
+        assert!(
+            (seat(&run) - seat(&reference)).abs() < 1e-3 * seat(&reference),
+            "{what}: seating {} against {} m/s",
+            seat(&run),
+            seat(&reference)
+        );
+    }
+}
+
+/// A phase's result does not depend on the sweep it is part of: the train stiffness is
+/// derived at each phase, and runs are independent of the threads.
+#[test]
+fn a_phase_gives_one_result_whatever_the_sweep() {
+    let dynamics = Dynamics::new(ks(), DynamicsInput::default()).expect("model");
+    let alone = DynamicsFamily::compute(&dynamics, &[100.0], &[2500.0], 0.3, 1).expect("alone");
+    let swept = DynamicsFamily::compute(&dynamics, &[65.0, 100.0, 140.0], &[2500.0], 0.3, 2)
+        .expect("sweep");
+    assert_eq!(alone.runs[0][0], swept.runs[1][0]);
+    assert_eq!(alone.train_stiffness[0], swept.train_stiffness[1]);
+    for (p, k) in swept.phases_deg.iter().zip(&swept.train_stiffness) {
+        let own = derive_train_stiffness(
+            &ks(),
+            p.to_radians(),
+            0.1f64.to_radians(),
+            15_000.0,
+            20_000.0,
+        )
+        .expect("stiffness");
+        assert_eq!(*k, own.reduced, "phase {p}: derived at its own positions");
+    }
 }
