@@ -2,8 +2,8 @@
 
 use crate::args::{Args, Command};
 use crate::commands::{
-    check, compare, compare_measured, demo, dynamics, export, inspect, lift_table, loads, optimise,
-    pair, report, simulate, synth, windows,
+    check, compare, compare_measured, demo, dynamics, engine, export, inspect, lift_table, loads,
+    optimise, pair, report, simulate, synth, windows,
 };
 use crate::error::AppError;
 use clap::Parser;
@@ -84,6 +84,12 @@ pub fn run() -> Result<ExitCode, AppError> {
                 json,
             },
         ),
+        Command::Engine {
+            spec,
+            phase,
+            output,
+            json,
+        } => engine::run(&spec, phase.as_deref(), &output, json),
         Command::Check { spec, json } => check::run(&spec, json),
         Command::Report {
             spec,

@@ -114,6 +114,23 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Gas exchange of one cylinder driven by the designed lift ([engine] with its cylinder,
+    /// point, valves; docs/engine.md): per phase the trapped mass, residual gas, volumetric
+    /// efficiency, IMEP, PMEP and BMEP (the load target met by the intake pressure); writes a
+    /// CSV of each periodic cycle, engine.json and SVG charts.
+    Engine {
+        /// The design spec (TOML, with [engine]).
+        spec: PathBuf,
+        /// Phase in degrees (as for `simulate`). Default: the spec's usable range.
+        #[arg(long, allow_hyphen_values = true)]
+        phase: Option<String>,
+        /// Output directory.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+        /// Print the summary as JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Check every limit of the spec (curvature, accelerations, pressure angles, unwanted lift,
     /// continuity) over the phase range; exit 0 when all hold, 1 otherwise.
     Check {

@@ -645,6 +645,6 @@ impl Loaded {
                 ),
             ));
         }
-        Ok(())
+        self.validate_engine_model()
     }
 }

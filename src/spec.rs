@@ -140,6 +140,19 @@ pub struct EngineSpec {
     /// The lift at which the opening and closing crank angles are quoted, mm (default
     /// `simulation.threshold`).
     pub timing_lift: Option<f64>,
+    /// `[engine.cylinder]`: the gas-exchange model's cylinder (docs/engine.md), in
+    /// `spec_engine`.
+    pub cylinder: Option<crate::spec_engine::CylinderSpec>,
+    /// `[engine.point]`: speed, plenum states, load target.
+    pub point: Option<crate::spec_engine::PointSpec>,
+    /// `[engine.intake]`: the intake valves.
+    pub intake: Option<crate::spec_engine::SideSpec>,
+    /// `[engine.exhaust]`: the exhaust valves.
+    pub exhaust: Option<crate::spec_engine::SideSpec>,
+    /// `[engine.combustion]`.
+    pub combustion: Option<crate::spec_engine::CombustionSpec>,
+    /// `[engine.solver]`.
+    pub solver: Option<crate::spec_engine::SolverSpec>,
 }
 
 impl Default for LimitsSpec {

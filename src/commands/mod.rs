@@ -27,6 +27,7 @@ pub mod compare;
 pub mod compare_measured;
 pub mod demo;
 pub mod dynamics;
+pub mod engine;
 pub mod export;
 pub mod inspect;
 pub mod lift_table;

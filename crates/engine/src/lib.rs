@@ -16,6 +16,7 @@ pub mod heat;
 pub mod load;
 pub mod ode;
 pub mod orifice;
+pub mod sweep;
 pub mod valve;
 
 pub use crank::Cylinder;
@@ -24,6 +25,7 @@ pub use error::EngineError;
 pub use gas::Gases;
 pub use heat::Wiebe;
 pub use load::{solve_load, Load, LoadResult};
+pub use sweep::{run_all, window, OperatingPoint, Window};
 pub use valve::{LiftCurve, Valves, DEFAULT_CD};
 
 #[cfg(test)]

@@ -108,7 +108,8 @@ where
             });
         }
         steps += 1;
-        let last = x + h >= x1;
+        // A step that would leave less than a rounding error to the end takes the end.
+        let last = x + h >= x1 - 1e-9 * (1.0 + x1.abs());
         if last {
             h = x1 - x;
         }
@@ -140,6 +141,9 @@ where
             y.copy_from_slice(&tmp);
             k.swap(0, 6);
             each(x, y);
+        }
+        if x >= x1 {
+            break;
         }
         let fac = if err == 0.0 {
             5.0
@@ -183,5 +187,30 @@ mod tests {
         assert!(errs[0] < 1e-4, "{errs:?}");
         assert!(errs[1] < 1e-7, "{errs:?}");
         assert!(errs[1] < errs[0] / 100.0);
+    }
+
+    /// An interval whose end a step reaches only to within rounding: the integration ends
+    /// there instead of reporting a step-size underflow (seen on a cycle cut at 503°).
+    #[test]
+    fn ends_on_an_end_reached_within_rounding() {
+        let ctl = Control {
+            rtol: 1e-7,
+            scale: vec![1.0],
+            max_step: 0.1,
+            max_steps: 100_000,
+        };
+        let mut f = |_: f64, _: &[f64], d: &mut [f64]| {
+            d[0] = 1.0;
+            Ok(())
+        };
+        for (a, b) in [
+            (345.0, 503.000_000_000_01),
+            (0.0, 0.3),
+            (395.0, 503.0 + 1e-13),
+        ] {
+            let mut y = [0.0];
+            integrate(&mut f, a, b, &mut y, &ctl, &mut |_, _| {}).expect("ends");
+            assert!((y[0] - (b - a)).abs() < 1e-9);
+        }
     }
 }

@@ -10,6 +10,7 @@ pub mod design_report;
 pub mod dxf;
 pub mod dxf_read;
 pub mod dynamics;
+pub mod engine;
 mod error;
 pub mod lift_tables;
 pub mod loads;
