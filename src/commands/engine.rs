@@ -8,8 +8,10 @@ use crate::settings::SimSettings;
 use crate::spec::Loaded;
 use hvvt_engine::{run_all, window, LiftCurve};
 use hvvt_export::engine::{
-    charts, summary_json, summary_text, trace_file_name, trace_table, RESIDUAL_WINDOW_FROM,
+    charts, report_section, summary_json, summary_text, trace_file_name, trace_table,
+    RESIDUAL_WINDOW_FROM,
 };
+use hvvt_export::report::Report;
 use hvvt_export::table::{to_json, Outputs};
 use hvvt_kinematics::lift_table::LiftTable;
 use hvvt_kinematics::{simulate_family, Mechanism};
@@ -56,7 +58,7 @@ pub fn run(
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let results = run_all(&points, &setup.solver, setup.load, threads).map_err(|(label, e)| {
-        AppError(format!("{}: phase {label}°: {e}", loaded.locate("engine")))
+        AppError(format!("{}: phase {label:.2}°: {e}", loaded.locate("engine")))
     })?;
     let labels: Vec<f64> = results.iter().map(|p| p.label).collect();
     let residual: Vec<f64> = results.iter().map(|p| p.cycle.residual_fraction).collect();
@@ -74,6 +76,34 @@ pub fn run(
     for (name, svg) in charts(&results, win.as_ref()).map_err(|e| AppError(e.to_string()))? {
         out.add(output.join(name), svg);
     }
+    let e = &setup.engine;
+    let note = format!(
+        "bore {:.1} mm, stroke {:.1} mm, con-rod {:.1} mm, compression ratio {}, {} rpm, exhaust \
+         plenum {:.3} bar / {:.0} K, intake {:.0} K{}; the {} valves driven by this design.",
+        e.cylinder.bore * 1e3,
+        e.cylinder.stroke * 1e3,
+        e.cylinder.con_rod * 1e3,
+        e.cylinder.compression_ratio,
+        e.rpm,
+        e.exhaust_plenum.pressure / 1e5,
+        e.exhaust_plenum.temperature,
+        e.intake_plenum.temperature,
+        match setup.load {
+            Some((hvvt_engine::Load::Bmep(b), ..)) =>
+                format!(", BMEP {} bar met by the intake pressure", b / 1e5),
+            Some((hvvt_engine::Load::Imep(i), ..)) =>
+                format!(", IMEP {} bar met by the intake pressure", i / 1e5),
+            None => String::new(),
+        },
+        side
+    );
+    let section =
+        report_section(&results, win.as_ref(), &note).map_err(|e| AppError(e.to_string()))?;
+    let report = Report {
+        title: format!("{}: engine loop", loaded.design_id()),
+        sections: vec![section],
+    };
+    out.add(output.join("engine_report.html"), report.to_html());
     commit(out)?;
     if json {
         outln!("{text}");

@@ -6,6 +6,7 @@
 mod check;
 mod compare;
 mod dynamics;
+mod engine;
 mod errors;
 mod events;
 mod fuzz;

@@ -285,3 +285,31 @@ pub fn charts(
     ));
     Ok(out)
 }
+
+/// The report section of a sweep: what the model is, the table, the residual window and the
+/// charts (Figure 15 of the paper in kind for an exhaust design with a second event).
+///
+/// # Errors
+///
+/// A chart that cannot be rendered.
+pub fn report_section(
+    points: &[OperatingPoint],
+    window: Option<&Window>,
+    engine_note: &str,
+) -> Result<crate::report::Section, ExportError> {
+    use crate::report::{Block, Section};
+    let mut blocks = vec![
+        Block::Paragraph(format!(
+            "Gas exchange of one cylinder driven by the designed lift at each phase (0-D model, \
+             docs/engine.md): {engine_note}"
+        )),
+        Block::Pre(summary_text(points, window)),
+    ];
+    for (_, svg) in charts(points, window)? {
+        blocks.push(Block::Svg(svg));
+    }
+    Ok(Section {
+        heading: "Engine loop: residual gas, charge and pumping work over the phase".into(),
+        blocks,
+    })
+}
