@@ -196,18 +196,15 @@ mod tests {
         let ctl = Control {
             rtol: 1e-7,
             scale: vec![1.0],
-            max_step: 0.1,
+            max_step: 2.0,
             max_steps: 100_000,
         };
         let mut f = |_: f64, _: &[f64], d: &mut [f64]| {
             d[0] = 1.0;
             Ok(())
         };
-        for (a, b) in [
-            (345.0, 503.000_000_000_01),
-            (0.0, 0.3),
-            (395.0, 503.0 + 1e-13),
-        ] {
+        // Steps of 2° land exactly on 503, a rounding error short of the end.
+        for (a, b) in [(345.0, 503.0 + 1e-11), (0.0, 0.3), (395.0, 503.0 + 1e-13)] {
             let mut y = [0.0];
             integrate(&mut f, a, b, &mut y, &ctl, &mut |_, _| {}).expect("ends");
             assert!((y[0] - (b - a)).abs() < 1e-9);
