@@ -19,6 +19,10 @@ pub const DEFAULT_CD: [(f64, f64); 7] = [
     (0.35, 0.44),
 ];
 
+/// Lifts at or below this (m, 0.1 µm) count as closed: a table's rounding (a sine that ends at
+/// 1e-34 m) must not open a valve where the charge is trapped.
+pub const CLOSED_LIFT: f64 = 1e-7;
+
 /// Valve lift against crank angle, periodic over 720°.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LiftCurve {
@@ -159,7 +163,7 @@ impl Valves {
     /// Effective flow area of all valves of this side at crank angle `deg`, m².
     pub fn area(&self, deg: f64) -> f64 {
         let l = self.lift.at(deg);
-        if l <= 0.0 {
+        if l <= CLOSED_LIFT {
             return 0.0;
         }
         self.count as f64 * self.cd_at(l / self.diameter) * std::f64::consts::PI * self.diameter * l
@@ -198,5 +202,11 @@ mod tests {
         assert!((v.area(5.0) - want).abs() < 1e-15);
         assert!((v.cd_at(0.125) - 0.66).abs() < 1e-12);
         assert_eq!(v.cd_at(1.0), 0.44);
+        // A rounding-level lift is closed.
+        let tiny = Valves {
+            lift: LiftCurve::new("t", vec![0.0, 10.0], vec![1e-34, 0.9 * CLOSED_LIFT]).expect("ok"),
+            ..v
+        };
+        assert_eq!(tiny.area(5.0), 0.0);
     }
 }
