@@ -58,7 +58,10 @@ pub fn run(
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let results = run_all(&points, &setup.solver, setup.load, threads).map_err(|(label, e)| {
-        AppError(format!("{}: phase {label:.2}°: {e}", loaded.locate("engine")))
+        AppError(format!(
+            "{}: phase {label:.2}°: {e}",
+            loaded.locate("engine")
+        ))
     })?;
     let labels: Vec<f64> = results.iter().map(|p| p.label).collect();
     let residual: Vec<f64> = results.iter().map(|p| p.cycle.residual_fraction).collect();
