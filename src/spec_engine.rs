@@ -73,6 +73,11 @@ pub struct SideSpec {
     /// The other side's lift table: a CSV of `crank_angle_deg,lift_mm` from gas-exchange
     /// TDC, relative to the spec's directory.
     pub lift: Option<String>,
+    /// Or the other side's own design spec (with its `[engine]` timing), relative to this
+    /// spec's directory, simulated at `lift_phase`.
+    pub lift_spec: Option<String>,
+    /// Degrees; the phase (or control angle) of `lift_spec`.
+    pub lift_phase: Option<f64>,
 }
 
 /// `[engine.combustion]`.
@@ -268,6 +273,15 @@ impl Loaded {
                     ));
                 }
             }
+            if let Some(v) = s.lift_phase {
+                self.in_range(
+                    &format!("engine.{name}.lift_phase"),
+                    v,
+                    -3600.0,
+                    3600.0,
+                    "°",
+                )?;
+            }
             if let Some(v) = s.port_volume {
                 self.in_range(
                     &format!("engine.{name}.port_volume"),
@@ -380,7 +394,7 @@ impl Loaded {
         } else {
             (exhaust, intake, "exhaust", "intake")
         };
-        if mine.lift.is_some() {
+        if mine.lift.is_some() || mine.lift_spec.is_some() {
             return Err(self.error(
                 &format!("engine.{mine_name}.lift"),
                 format!(
@@ -389,16 +403,35 @@ impl Loaded {
                 ),
             ));
         }
-        let Some(table) = &other.lift else {
-            return Err(self.error(
-                &format!("engine.{other_name}"),
-                format!(
-                    "missing lift: the {other_name} valves' lift table (CSV of crank_angle_deg, \
-                     lift_mm from gas-exchange TDC, e.g. from hvvt lift-table of its own spec)"
-                ),
-            ));
+        let other_lift = match (&other.lift, &other.lift_spec) {
+            (Some(_), Some(_)) => {
+                return Err(self.error(
+                    &format!("engine.{other_name}.lift_spec"),
+                    "give the lift as a table (lift) or as a spec (lift_spec), not both",
+                ))
+            }
+            (Some(table), None) => self.lift_table(&format!("engine.{other_name}.lift"), table)?,
+            (None, Some(spec)) => {
+                let field = format!("engine.{other_name}.lift_spec");
+                let phase = other.lift_phase.ok_or_else(|| {
+                    self.error(
+                        &field,
+                        "needs lift_phase: the phase (deg) to simulate it at",
+                    )
+                })?;
+                self.lift_of_spec(&field, spec, phase, !drives_intake)?
+            }
+            (None, None) => {
+                return Err(self.error(
+                    &format!("engine.{other_name}"),
+                    format!(
+                        "missing lift: the {other_name} valves' lift table (CSV of \
+                         crank_angle_deg,lift_mm from gas-exchange TDC) or lift_spec with \
+                         lift_phase (the {other_name} side's own design)"
+                    ),
+                ))
+            }
         };
-        let other_lift = self.lift_table(&format!("engine.{other_name}.lift"), table)?;
         let placeholder = LiftCurve::new("placeholder", vec![0.0, 1.0], vec![0.0, 0.0])
             .map_err(|e| self.error("engine", e))?;
         let valves = |s: &SideSpec, lift: LiftCurve| Valves {
@@ -479,6 +512,69 @@ impl Loaded {
             load,
             drives_intake,
         })
+    }
+
+    /// The lift of another design spec at `phase` (deg) against crank angle from its own
+    /// gas-exchange TDC: its `[engine]` must drive the side asked for (`intake`).
+    fn lift_of_spec(
+        &self,
+        field: &str,
+        name: &str,
+        phase: f64,
+        intake: bool,
+    ) -> Result<LiftCurve, SpecError> {
+        let path = self
+            .path
+            .parent()
+            .unwrap_or(std::path::Path::new("."))
+            .join(name);
+        let other = Loaded::read(&path).map_err(|e| self.error(field, e.message))?;
+        let want = if intake { "intake" } else { "exhaust" };
+        let timing = match other.engine() {
+            Some(t)
+                if other
+                    .spec
+                    .engine
+                    .as_ref()
+                    .is_some_and(|e| e.side.eq_ignore_ascii_case(want)) =>
+            {
+                t
+            }
+            _ => {
+                return Err(self.error(
+                    field,
+                    format!(
+                        "{}: needs an [engine] section with side = \"{want}\" (its TDC)",
+                        path.display()
+                    ),
+                ))
+            }
+        };
+        let phase_str = format!("{phase}");
+        let settings = crate::settings::SimSettings::resolve(&other, Some(&phase_str), None, None)
+            .map_err(|e| self.error(field, e))?;
+        let design = other
+            .synthesize()
+            .map_err(|e| self.error(field, e.message))?;
+        let mech = hvvt_kinematics::Mechanism::from_design(&design);
+        let runs = hvvt_kinematics::simulate_family(
+            &design,
+            &mech,
+            &settings.phases_deg,
+            &settings.options,
+        )
+        .map_err(|e| self.error(field, e))?;
+        let run = runs
+            .first()
+            .ok_or_else(|| self.error(field, "no phase to simulate"))?;
+        let table = hvvt_kinematics::lift_table::LiftTable::from_run(run, &[], Some(&timing))
+            .map_err(|e| self.error(field, e))?;
+        LiftCurve::new(
+            field,
+            table.crank_deg,
+            table.lift.iter().map(|l| l * 1e-3).collect(),
+        )
+        .map_err(|e| self.error(field, e))
     }
 
     /// Reads a lift table (`crank_angle_deg,lift_mm`; a header line and `#` comments are

@@ -159,3 +159,63 @@ fn one_phase_writes_the_set() {
     let csv = std::fs::read_to_string(out.join("engine_phase_60.0.csv")).unwrap();
     assert!(csv.starts_with("crank_angle_deg,volume_cm3,pressure_bar,"));
 }
+
+/// The other side as another spec (`lift_spec` at `lift_phase`) gives what the same side's
+/// `hvvt lift-table --format csv` at that phase gives as a table: the same JSON.
+#[test]
+fn other_side_as_a_spec_equals_its_lift_table() {
+    let t = tempfile::tempdir().unwrap();
+    let engine_dir = root().join("profiles/engine");
+    let src = std::fs::read_to_string(engine_dir.join("opening-duration-engine.toml")).unwrap();
+    let table_dir = t.path().join("tables");
+    let o = hvvt(&[
+        "lift-table",
+        profile("exhaust-second-event.toml").to_str().unwrap(),
+        "--phase",
+        "90",
+        "--format",
+        "csv",
+        "-o",
+        table_dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let by_table = t.path().join("by_table.toml");
+    let table = table_dir.join("lift_phase_90.0.csv");
+    std::fs::write(
+        &by_table,
+        src.replacen(
+            "lift = \"exhaust-fixed.csv\"",
+            &format!("lift = {:?}", table.to_str().unwrap()),
+            1,
+        ),
+    )
+    .unwrap();
+    let by_spec = t.path().join("by_spec.toml");
+    let other = profile("exhaust-second-event.toml");
+    std::fs::write(
+        &by_spec,
+        src.replacen(
+            "lift = \"exhaust-fixed.csv\"",
+            &format!(
+                "lift_spec = {:?}\nlift_phase = 90.0",
+                other.to_str().unwrap()
+            ),
+            1,
+        ),
+    )
+    .unwrap();
+    let run = |spec: &Path, out: &str| {
+        let o = hvvt(&[
+            "engine",
+            spec.to_str().unwrap(),
+            "--phase",
+            "130",
+            "-o",
+            t.path().join(out).to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        o.stdout
+    };
+    assert_eq!(run(&by_table, "a"), run(&by_spec, "b"));
+}
