@@ -727,7 +727,7 @@ impl Loaded {
                 ),
             ));
         }
-        Ok(())
+        self.validate_engine_model()
     }
 }
 
