@@ -54,6 +54,9 @@ pub fn run(spec: &Path, output: &Path, flags: &Flags) -> Result<ExitCode, AppErr
     };
     let settings = SimSettings::resolve(&loaded, flags.phase, None, None)?;
     let design = loaded.synthesize()?;
+    // An undercut contour has a cusp where the Hertz stress is infinite: refused here as at
+    // synth and export (located, with the smallest radius), not written into the run CSVs.
+    super::refuse_undercut(&loaded, &design)?;
     let mech = Mechanism::from_design(&design);
     let fam = LoadsFamily::compute(
         &mech,

@@ -275,8 +275,11 @@ fn located(err: &str) -> bool {
             .collect();
         word.contains('.') && rest[word.len()..].starts_with(':')
     });
+    // A section the command needs and the spec lacks: the place is the file and the section.
+    let section = err.contains(".toml: ") && err.contains("the spec has no [");
     line_col
         || field
+        || section
         || err.contains(" --")
         || err.contains("'--")
         || err.contains("hvvt: --")
@@ -505,6 +508,9 @@ fn the_located_check_knows_a_place_from_none() {
     assert!(located("hvvt: m.toml: cam.max_lift: missing"));
     assert!(located("hvvt: --step -0.1: must divide 360°"));
     assert!(!located("hvvt: arc fit: solver did not converge"));
+    assert!(located(
+        "hvvt: m.toml: loads: the spec has no [loads] section"
+    ));
     assert_eq!(non_finite("1.5,NaN,2"), Some("NaN".into()));
     assert_eq!(non_finite("x,-inf"), Some("inf".into()));
     assert_eq!(non_finite("information, finite 1e308"), None);
