@@ -13,12 +13,12 @@ use hvvt_kinematics::limits::DynamicsLimits;
 use hvvt_kinematics::KinematicsError;
 use serde::Deserialize;
 
-/// Default largest seating velocity, m/s.
-pub const DEFAULT_SEATING_VELOCITY: f64 = 1.0;
-/// Default largest lift loss at the maximum, mm.
-pub const DEFAULT_LIFT_LOSS: f64 = 0.3;
 /// Default largest bounce height, mm.
-pub const DEFAULT_BOUNCE_HEIGHT: f64 = 0.05;
+pub use hvvt_kinematics::dynamics::DEFAULT_BOUNCE_HEIGHT;
+/// Default largest lift loss at the maximum, mm.
+pub use hvvt_kinematics::dynamics::DEFAULT_LIFT_LOSS;
+/// Default largest seating velocity, m/s (the library's, docs/dynamics.md).
+pub use hvvt_kinematics::dynamics::DEFAULT_SEATING_VELOCITY;
 
 /// `[dynamics]`: every field optional (defaults in docs/spec.md).
 #[derive(Debug, Deserialize, Clone, Default, PartialEq)]
@@ -222,7 +222,8 @@ impl Loaded {
             )?,
             separation: nonneg(
                 "dynamics.limits.separation",
-                l.separation.unwrap_or(0.0),
+                l.separation
+                    .unwrap_or(hvvt_kinematics::dynamics::DEFAULT_SEPARATION),
                 "°",
             )?,
             speeds_rpm: speeds,

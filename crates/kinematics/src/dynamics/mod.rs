@@ -22,6 +22,7 @@ mod stepper;
 mod stiffness;
 #[cfg(test)]
 mod tests;
+mod verdict;
 
 pub use family::{limit_rows, DynamicsFamily};
 pub use input::{
@@ -31,6 +32,10 @@ pub use input::{
 pub use model::{Contacts, Excitation, Model, StateForces};
 pub use run::{integrate_revolution, simulate, DynamicsRun, DynamicsSummary, Interval, MAX_STEPS};
 pub use stiffness::{derive_train_stiffness, line_contact_stiffness, StiffnessParts};
+pub use verdict::{
+    default_limits, verdict_rows, DEFAULT_BOUNCE_HEIGHT, DEFAULT_LIFT_LOSS,
+    DEFAULT_SEATING_VELOCITY, DEFAULT_SEPARATION,
+};
 
 use crate::loads::Kinetostatics;
 use crate::KinematicsError;

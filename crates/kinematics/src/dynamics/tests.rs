@@ -590,3 +590,54 @@ fn a_phase_gives_one_result_whatever_the_sweep() {
         assert_eq!(*k, own.reduced, "phase {p}: derived at its own positions");
     }
 }
+
+/// The verdict with the documented defaults: the reference passes at 2500 rpm, phase 100°,
+/// with the rows' values those of the run; the weak spring fails the bounce and separation
+/// rows at 2000 rpm.
+#[test]
+fn verdict_rows_judge_with_the_documented_defaults() {
+    let limits = default_limits(&[2500.0]);
+    let (rows, fam) =
+        verdict_rows(mechanism(), loads(), None, &limits, &[100.0], 0.3, 1).expect("verdict");
+    let names: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "dynamics.seating_velocity",
+            "dynamics.bounce_height",
+            "dynamics.lift_loss",
+            "dynamics.separation"
+        ]
+    );
+    let run = &fam.runs[0][0];
+    let seat = run.summary.seating_velocity.expect("seats").value;
+    assert_eq!(rows[0].value, Some(seat));
+    assert!(
+        rows.iter().all(|r| r.value.is_some_and(|v| v <= r.limit)),
+        "{rows:?}"
+    );
+    let mut weak = loads().clone();
+    weak.valve.spring = SpringCurve::Linear {
+        preload: 80.0,
+        rate: 10.0,
+    };
+    let (rows, _) = verdict_rows(
+        mechanism(),
+        &weak,
+        None,
+        &default_limits(&[2000.0]),
+        &[100.0],
+        0.3,
+        1,
+    )
+    .expect("verdict");
+    let failed: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.value.is_some_and(|v| v > r.limit))
+        .map(|r| r.name.as_str())
+        .collect();
+    assert!(
+        failed.contains(&"dynamics.bounce_height") && failed.contains(&"dynamics.separation"),
+        "{failed:?}"
+    );
+}
