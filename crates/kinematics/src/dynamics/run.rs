@@ -353,7 +353,7 @@ fn periodic(
     let mut x = init.to_vec();
     let mut g = x.clone();
     let mut prev = f64::INFINITY;
-    for rev in 1..=max_revs {
+    for rev in 1..=max_revs.max(1) {
         g.copy_from_slice(&x);
         revolution(st, start, level, &mut g, bounce, rec);
         if !g.iter().all(|v| v.is_finite()) {
@@ -361,7 +361,7 @@ fn periodic(
         }
         let f = weighted(&g, &x, d, omega);
         let r = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if r <= target || rev == max_revs {
+        if r <= target || rev >= max_revs {
             return Ok(Periodic {
                 start: x,
                 residual: r,
