@@ -195,6 +195,12 @@ impl SplineCurve {
     pub fn jets(&self, t: f64) -> (Jet, Jet) {
         (self.x.jet(t), self.y.jet(t))
     }
+
+    /// The parameters the curve was built on (a curve rebuilt through its own points at these
+    /// parameters, with the same ends, is the same curve).
+    pub fn knots(&self) -> &[f64] {
+        self.x.knots()
+    }
 }
 
 impl ParamCurve for SplineCurve {

@@ -193,12 +193,7 @@ impl Mechanism {
             phase_deg: phase.to_degrees(),
             source,
         };
-        let (p1, p2) = match l.guided {
-            Guided::CamRoller => self.rollers_guided_p1(theta, phase, hint, &err)?,
-            Guided::EccentricRoller => self.rollers_guided_p2(theta, phase, hint, &err)?,
-            Guided::Separate => self.rollers_gate(theta, phase, hint, &err)?,
-        };
-        let pose = l.lever_pose(p1, p2);
+        let (p1, p2, pose) = self.lever_position(theta, phase, hint)?;
         let contact = match &self.working_as_made {
             Some(w) => w.rocker_contact(l, &pose, hint.u),
             None => self.working.rocker_contact(l, &pose, hint.u),
@@ -213,6 +208,39 @@ impl Mechanism {
             pose,
             contact,
         })
+    }
+
+    /// The roller axles P1, P2 and the lever pose at cam angle `theta` and phase `phase`
+    /// (radians), from `hint` and updating it: [`Mechanism::solve`] without the rocker
+    /// contact, for a caller that finds the contact its own way (a tolerance study's assembly).
+    ///
+    /// # Tolerance
+    ///
+    /// As [`Mechanism::solve`].
+    ///
+    /// # Errors
+    ///
+    /// As [`Mechanism::solve`], for the roller stages.
+    #[inline]
+    pub fn lever_position(
+        &self,
+        theta: f64,
+        phase: f64,
+        hint: &mut Hint,
+    ) -> Result<(Point, Point, Rigid), KinematicsError> {
+        let l = &self.layout;
+        let err = |stage: &'static str, source: GeometryError| KinematicsError::Solve {
+            stage,
+            cam_angle_deg: theta.to_degrees(),
+            phase_deg: phase.to_degrees(),
+            source,
+        };
+        let (p1, p2) = match l.guided {
+            Guided::CamRoller => self.rollers_guided_p1(theta, phase, hint, &err)?,
+            Guided::EccentricRoller => self.rollers_guided_p2(theta, phase, hint, &err)?,
+            Guided::Separate => self.rollers_gate(theta, phase, hint, &err)?,
+        };
+        Ok((p1, p2, l.lever_pose(p1, p2)))
     }
 
     /// G = P1 (HVVT, UniValve): P1 on the cam pitch curve and the guide, then P2 at the axle
