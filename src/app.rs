@@ -3,7 +3,7 @@
 use crate::args::{Args, Command};
 use crate::commands::{
     check, compare, compare_measured, demo, dynamics, export, inspect, lift_table, loads, optimise,
-    pair, report, simulate, synth, windows,
+    pair, report, simulate, synth, tolerance, windows,
 };
 use crate::error::AppError;
 use clap::Parser;
@@ -133,6 +133,25 @@ pub fn run() -> Result<ExitCode, AppError> {
                 phase: phase.as_deref(),
                 tolerance,
                 reference,
+                json,
+            },
+        ),
+        Command::Tolerance {
+            spec,
+            phase,
+            samples,
+            seed,
+            spread,
+            output,
+            json,
+        } => tolerance::run(
+            &spec,
+            &output,
+            &tolerance::Flags {
+                phase: phase.as_deref(),
+                samples,
+                seed,
+                spread,
                 json,
             },
         ),

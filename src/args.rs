@@ -210,6 +210,34 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The tolerance study (docs/tolerances.md): per phase the sensitivities of maximum lift,
+    /// opening, closing and duration at 0.3 and 1 mm to every named dimension, worst-case and
+    /// RSS stacks, a seeded Monte Carlo population of assemblies; the smallest lift of the range
+    /// called out, and the tolerances that hold the requested lift spread there.
+    Tolerance {
+        /// The design spec (TOML; tolerances from `[tolerances]` or the documented defaults).
+        spec: PathBuf,
+        /// Phases in degrees (as for `simulate`; `--control` for a static eccentric). Default:
+        /// the spec's usable range.
+        #[arg(long, visible_alias = "control", allow_hyphen_values = true)]
+        phase: Option<String>,
+        /// Monte Carlo assemblies per phase (0: none). Default `tolerances.samples`, else 400.
+        #[arg(long)]
+        samples: Option<usize>,
+        /// Seed of the Monte Carlo streams. Default `tolerances.seed`, else 1.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// The lift spread to allocate for, ± percent of the smallest maximum lift. Default
+        /// `tolerances.spread`, else 5.
+        #[arg(long, allow_hyphen_values = true)]
+        spread: Option<f64>,
+        /// Output directory of the tables, JSON and plot.
+        #[arg(short, long, default_value = "out/tolerance")]
+        output: PathBuf,
+        /// Print the study as JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Valve lift against crank angle for engine simulation, one table per phase (or one
     /// family file): csv, openwam (lift at equal angle steps from the opening), gt (two
     /// columns, angle and lift, for GT-POWER or Ricardo WAVE) or family (one column per

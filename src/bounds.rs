@@ -212,6 +212,7 @@ impl Loaded {
         self.validate_settings()?;
         self.validate_limits()?;
         self.validate_dynamics()?;
+        self.tolerances()?;
         self.design_input().map(|_| ())
     }
 

@@ -14,3 +14,4 @@ pub mod settings;
 pub mod spec;
 pub mod spec_dynamics;
 pub mod spec_loads;
+pub mod spec_tolerance;

@@ -65,6 +65,9 @@ pub struct Spec {
     /// `[dynamics]` (docs/dynamics.md), in `spec_dynamics`.
     #[serde(default)]
     pub dynamics: Option<crate::spec_dynamics::DynamicsSpec>,
+    /// `[tolerances]` (docs/tolerances.md), in `spec_tolerance`.
+    #[serde(default)]
+    pub tolerances: Option<crate::spec_tolerance::TolerancesSpec>,
 }
 
 /// The `[limits]` table of the spec. Every field has a default; angles are in degrees,

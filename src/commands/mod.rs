@@ -36,6 +36,7 @@ pub mod pair;
 pub mod report;
 pub mod simulate;
 pub mod synth;
+pub mod tolerance;
 pub mod windows;
 
 use crate::error::AppError;

@@ -21,4 +21,5 @@ pub mod shop;
 pub mod summary;
 pub mod svg;
 pub mod table;
+pub mod tolerance;
 pub mod windows;

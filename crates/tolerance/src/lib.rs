@@ -23,8 +23,8 @@ pub use assembly::{Assembly, FigureOptions, Figures, Nominal, Output, Phase, OUT
 pub use dims::{Deviation, Dim, Tolerances, DIMS};
 pub use error::ToleranceError;
 pub use study::{
-    allocate, figures, monte_carlo, sensitivity, slope, stacks, study_phase, Allocation,
-    PhaseStudy, Population, Sensitivity, Spread, Stack, StudyOptions,
+    allocate, figures, monte_carlo, sensitivity, slope, stacks, study, study_phase, Allocation,
+    PhaseStudy, Population, Report, Sensitivity, Spread, Stack, StudyOptions,
 };
 
 #[cfg(test)]

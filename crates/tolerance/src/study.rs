@@ -370,3 +370,59 @@ pub fn allocate(
         check,
     })
 }
+
+/// A whole study: every phase, the smallest lift of the range called out, the allocation there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// The tolerances studied.
+    pub tolerances: Tolerances,
+    /// Nominal lash, mm.
+    pub lash: f64,
+    /// What was run.
+    pub options: StudyOptions,
+    /// One study per phase, in the order asked.
+    pub phases: Vec<PhaseStudy>,
+    /// Index into `phases` of the smallest nominal maximum lift (the idle end of the range).
+    pub smallest: usize,
+    /// The tolerances that hold the requested spread there.
+    pub allocation: Allocation,
+}
+
+/// Studies every phase of `phases_deg` (phases one after another, each one's dimensions and
+/// samples on every core), then allocates the tolerances for ± `fraction` of the maximum lift
+/// at the phase of the smallest one.
+///
+/// # Errors
+///
+/// No phase, and as [`study_phase`] and [`allocate`].
+pub fn study(
+    nominal: &Nominal,
+    t: &Tolerances,
+    phases_deg: &[f64],
+    fraction: f64,
+    opts: &StudyOptions,
+) -> Result<Report, ToleranceError> {
+    if phases_deg.is_empty() {
+        return Err(ToleranceError::Option {
+            field: "phase",
+            reason: "no phase to study".into(),
+        });
+    }
+    let phases: Vec<PhaseStudy> = phases_deg
+        .iter()
+        .map(|&p| study_phase(nominal, t, p, opts))
+        .collect::<Result<_, _>>()?;
+    let lift = |p: &PhaseStudy| p.nominal[0].unwrap_or(f64::INFINITY);
+    let smallest = (0..phases.len())
+        .min_by(|&a, &b| lift(&phases[a]).total_cmp(&lift(&phases[b])))
+        .unwrap_or(0);
+    let allocation = allocate(nominal, &phases[smallest], t, fraction, opts)?;
+    Ok(Report {
+        tolerances: *t,
+        lash: nominal.lash,
+        options: *opts,
+        phases,
+        smallest,
+        allocation,
+    })
+}
