@@ -22,6 +22,7 @@ mod reread;
 mod shop;
 mod snapshot;
 mod strategies;
+mod tolerance;
 mod univalve;
 
 use hvvt::spec::Loaded;
