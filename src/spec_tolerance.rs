@@ -19,7 +19,7 @@ pub const DEFAULT_SEED: u64 = 1;
 /// Largest population per phase.
 pub const MAX_SAMPLES: usize = 20_000;
 /// Largest samples × phases of one run (each sample a revolution of contact solves: about
-/// 1.5 ms each on one core of the development machine).
+/// 4.5 ms each on one core of the development machine, measured over `hvvt tolerance` runs).
 pub const MAX_SAMPLE_RUNS: usize = 200_000;
 /// Largest tolerance of a length, mm, and of the assembly angle, degrees.
 pub const MAX_LENGTH_TOL: f64 = 1.0;
