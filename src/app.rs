@@ -143,6 +143,7 @@ pub fn run() -> Result<ExitCode, AppError> {
             seed,
             spread,
             output,
+            dxf,
             json,
         } => tolerance::run(
             &spec,
@@ -152,6 +153,7 @@ pub fn run() -> Result<ExitCode, AppError> {
                 samples,
                 seed,
                 spread,
+                dxf: dxf.as_deref(),
                 json,
             },
         ),

@@ -234,6 +234,10 @@ pub enum Command {
         /// Output directory of the tables, JSON and plot.
         #[arg(short, long, default_value = "out/tolerance")]
         output: PathBuf,
+        /// Also write the drawings (as `export --dxf`) into this directory, with the allocated
+        /// profile tolerances in each part's notes.
+        #[arg(long)]
+        dxf: Option<PathBuf>,
         /// Print the study as JSON instead of a table.
         #[arg(long)]
         json: bool,

@@ -7,9 +7,10 @@ use crate::error::{commit, AppError};
 use crate::settings::SimSettings;
 use crate::spec::Loaded;
 use crate::spec_tolerance::{MAX_SAMPLES, MAX_SAMPLE_RUNS};
+use hvvt_export::design_files::drawings;
 use hvvt_export::table::Outputs;
 use hvvt_export::tolerance::{
-    sensitivity_csv, spread_svg, stacks_csv, tolerance_json, tolerance_text,
+    drawing_notes, sensitivity_csv, spread_svg, stacks_csv, tolerance_json, tolerance_text,
 };
 use hvvt_kinematics::Mechanism;
 use hvvt_tolerance::{FigureOptions, Nominal, StudyOptions, ToleranceError};
@@ -26,6 +27,8 @@ pub struct Flags<'a> {
     pub seed: Option<u64>,
     /// `--spread`, ± percent.
     pub spread: Option<f64>,
+    /// `--dxf DIR`: also the drawings, with the allocation's profile tolerances in their notes.
+    pub dxf: Option<&'a Path>,
     /// `--json`.
     pub json: bool,
 }
@@ -89,6 +92,15 @@ pub fn run(spec: &Path, output: &Path, flags: &Flags) -> Result<ExitCode, AppErr
     );
     out.add(output.join("tolerance_stacks.csv"), stacks_csv(&report));
     out.add(output.join("tolerance_spread.svg"), svg);
+    if let Some(dir) = flags.dxf {
+        super::refuse_undercut(&loaded, &design)?;
+        let mut opts = crate::settings::drawing_settings(&loaded, None, None, false, None)?;
+        opts.part_notes = drawing_notes(&report).to_vec();
+        let parts = drawings(&design, &opts).map_err(|e| super::export_error(&loaded, e))?;
+        for (name, data) in parts.files {
+            out.add(dir.join(name), data);
+        }
+    }
     let written = commit(out)?;
     if flags.json {
         outln!("{json}");

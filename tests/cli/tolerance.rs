@@ -7,6 +7,7 @@ use super::{hvvt, profile};
 fn tolerance_writes_its_set_and_the_json_is_consistent() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tol");
+    let dxf = dir.path().join("dxf");
     let spec = profile("lift-reduction.toml");
     let o = hvvt(&[
         "tolerance",
@@ -17,6 +18,8 @@ fn tolerance_writes_its_set_and_the_json_is_consistent() {
         "20",
         "-o",
         out.to_str().unwrap(),
+        "--dxf",
+        dxf.to_str().unwrap(),
         "--json",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -46,6 +49,17 @@ fn tolerance_writes_its_set_and_the_json_is_consistent() {
     let target = a["target_mm"].as_f64().unwrap();
     assert!((target - 0.05 * a["lift_mm"].as_f64().unwrap()).abs() < 1e-12);
     assert!((a["scale"].as_f64().unwrap() * p["rss"].as_f64().unwrap() - target).abs() < 1e-9);
+    // The drawings carry the allocated profile tolerance of their contour.
+    for (part, key) in [
+        ("cam_disc.dxf", "cam_profile"),
+        ("eccentric_disc.dxf", "eccentric_profile"),
+        ("lever.dxf", "lever_profile"),
+    ] {
+        let text = std::fs::read_to_string(dxf.join(part)).unwrap();
+        let t = a["tolerances"][key].as_f64().unwrap();
+        let note = format!("PROFILE TOLERANCE +/-{t:.4} MM NORMAL TO THE CONTOUR");
+        assert!(text.contains(&note), "{part} lacks {note}");
+    }
     let svg = std::fs::read_to_string(out.join("tolerance_spread.svg")).unwrap();
     assert!(svg.starts_with("<svg") || svg.contains("<svg"));
 }

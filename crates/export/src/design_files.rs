@@ -34,6 +34,18 @@ pub struct DrawingSettings {
     pub eccentric_keyway: Keyway,
     /// Bore of the lever's roller axles, mm.
     pub lever_bore: f64,
+    /// Further notes per part (`cam_disc`, `eccentric_disc`, `lever`), e.g. the profile
+    /// tolerances of a tolerance allocation (`tolerance::drawing_notes`).
+    pub part_notes: Vec<(&'static str, String)>,
+}
+
+/// The notes of `opts.part_notes` for `part`.
+fn notes_for(opts: &DrawingSettings, part: &str) -> Vec<String> {
+    opts.part_notes
+        .iter()
+        .filter(|(p, _)| *p == part)
+        .map(|(_, n)| n.clone())
+        .collect()
 }
 
 /// The drawings of a design: the files (name, contents) and one line per part with its arc
@@ -409,6 +421,8 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
                 Some(design.layout.valve_max_lift),
             )],
         };
+        let mut extra = extra;
+        extra.extend(notes_for(opts, &format!("{name}_disc")));
         let notes = PartNotes {
             part: format!("{name} disc"),
             design_id: id.clone(),
@@ -473,7 +487,10 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
                 wc.arc_contour_radius(),
                 wc.corner.to_degrees()
             ),
-        ],
+        ]
+        .into_iter()
+        .chain(notes_for(opts, "lever"))
+        .collect(),
     };
     // A gate roller (issue 13) is a third axle on the lever.
     let mut bores = vec![(l.p1, bore), (l.p2, bore)];
