@@ -115,3 +115,28 @@ fn tolerance_refuses_bad_input_by_name() {
         assert!(!out.exists());
     }
 }
+
+/// UniValve over a control range that ends at zero lift: the shut phase is studied (lift 0, no
+/// timing) and the smallest lift that opens the valve is called out.
+#[test]
+fn tolerance_of_a_range_that_ends_shut() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = profile("univalve.toml");
+    let o = hvvt(&[
+        "tolerance",
+        spec.to_str().unwrap(),
+        "--control",
+        "60:90:30",
+        "--samples",
+        "0",
+        "-o",
+        dir.path().join("t").to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["smallest_lift_phase_deg"], 60.0);
+    let shut = &v["phases"][1]["figures"];
+    assert!(shut["max_lift"]["nominal"].as_f64().unwrap().abs() < 1e-9);
+    assert!(shut["open_0.3"]["nominal"].is_null());
+}

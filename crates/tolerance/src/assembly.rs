@@ -145,7 +145,7 @@ pub struct Phase {
 }
 
 impl Nominal {
-    /// The phase `phase_deg` with its lash datum.
+    /// The phase `phase_deg` with its lash datum (cam angle 0 where the valve never opens).
     ///
     /// # Errors
     ///
@@ -163,9 +163,11 @@ impl Nominal {
         let closed = |i: usize| vk[i % n].abs() < CLOSED_MM;
         // The longest cyclic run of closed grid points.
         let Some(start) = (0..n).find(|&i| !closed(i)) else {
-            return Err(ToleranceError::Option {
-                field: "phase",
-                reason: format!("{phase_deg}°: the valve never opens"),
+            // Closed all round (a static eccentric at zero lift): every position is the middle
+            // of the closed interval; set the lash at cam angle 0.
+            return Ok(Phase {
+                phase_deg,
+                datum_deg: 0.0,
             });
         };
         let (mut best, mut run) = ((0usize, 0usize), 0usize);

@@ -2,7 +2,7 @@
 //! stacks, a seeded Monte Carlo over a population of assemblies, and the inverse — the
 //! tolerances, scaled together, that hold a requested lift spread.
 
-use crate::assembly::{Assembly, FigureOptions, Figures, Nominal, Phase, OUTPUTS};
+use crate::assembly::{Assembly, FigureOptions, Figures, Nominal, Phase, OUTPUTS, THRESHOLDS};
 use crate::dims::{Deviation, Dim, Tolerances, DIMS};
 use crate::ToleranceError;
 use rand::{Rng, SeedableRng};
@@ -382,7 +382,8 @@ pub struct Report {
     pub options: StudyOptions,
     /// One study per phase, in the order asked.
     pub phases: Vec<PhaseStudy>,
-    /// Index into `phases` of the smallest nominal maximum lift (the idle end of the range).
+    /// Index into `phases` of the smallest nominal maximum lift above 0.3 mm (the idle end of
+    /// the range).
     pub smallest: usize,
     /// The tolerances that hold the requested spread there.
     pub allocation: Allocation,
@@ -390,7 +391,7 @@ pub struct Report {
 
 /// Studies every phase of `phases_deg` (phases one after another, each one's dimensions and
 /// samples on every core), then allocates the tolerances for ± `fraction` of the maximum lift
-/// at the phase of the smallest one.
+/// at the phase of the smallest one above the first threshold (0.3 mm).
 ///
 /// # Errors
 ///
@@ -412,10 +413,26 @@ pub fn study(
         .iter()
         .map(|&p| study_phase(nominal, t, p, opts))
         .collect::<Result<_, _>>()?;
-    let lift = |p: &PhaseStudy| p.nominal[0].unwrap_or(f64::INFINITY);
+    // The smallest lift among the phases that open the valve past the first threshold (a
+    // closed valve has no spread to hold).
+    let lift = |p: &PhaseStudy| match p.nominal[0] {
+        Some(v) if v > THRESHOLDS[0] => v,
+        _ => f64::INFINITY,
+    };
     let smallest = (0..phases.len())
         .min_by(|&a, &b| lift(&phases[a]).total_cmp(&lift(&phases[b])))
         .unwrap_or(0);
+    if !lift(&phases[smallest]).is_finite() {
+        return Err(ToleranceError::Option {
+            field: "phase",
+            reason: format!(
+                "no phase of the {} studied lifts the valve above {} mm: there is no lift \
+                 spread to allocate",
+                phases.len(),
+                THRESHOLDS[0]
+            ),
+        });
+    }
     let allocation = allocate(nominal, &phases[smallest], t, fraction, opts)?;
     Ok(Report {
         tolerances: *t,

@@ -269,3 +269,19 @@ fn samples_are_reproducible_streams() {
     assert_ne!(study::sample(&t, 3, 17), study::sample(&t, 3, 18));
     assert_ne!(study::sample(&t, 3, 17), study::sample(&t, 4, 17));
 }
+
+/// A study over two phases calls out the one with the smaller lift and allocates there (a
+/// phase where the valve stays shut is left out: tests/cli/tolerance.rs, UniValve at 90°).
+#[test]
+fn the_smallest_lift_of_the_phases_is_called_out() {
+    let so = StudyOptions {
+        figures: opts(),
+        samples: 0,
+        seed: 1,
+    };
+    let t = Tolerances::default();
+    let r = study(nominal(), &t, &[PHASE, PLATEAU], 0.05, &so).unwrap();
+    assert_eq!(r.smallest, 0);
+    assert!(r.phases[0].nominal[0].unwrap() < r.phases[1].nominal[0].unwrap());
+    assert_eq!(r.allocation.phase_deg, PHASE);
+}
