@@ -308,3 +308,20 @@ fn errors_keep_their_messages() {
         ],
     );
 }
+
+#[test]
+fn tolerance_lift_reduction_at_its_smallest_lift() {
+    snapshot(
+        "tolerance",
+        &[
+            "tolerance",
+            "profiles/lift-reduction.toml",
+            "--phase",
+            "140",
+            "--samples",
+            "20",
+            "-o",
+            "$OUT",
+        ],
+    );
+}
