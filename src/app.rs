@@ -3,7 +3,7 @@
 use crate::args::{Args, Command};
 use crate::commands::{
     check, compare, compare_measured, demo, dynamics, engine, export, inspect, lift_table, loads,
-    optimise, pair, report, simulate, synth, windows,
+    optimise, pair, report, simulate, synth, tolerance, windows,
 };
 use crate::error::AppError;
 use clap::Parser;
@@ -139,6 +139,27 @@ pub fn run() -> Result<ExitCode, AppError> {
                 phase: phase.as_deref(),
                 tolerance,
                 reference,
+                json,
+            },
+        ),
+        Command::Tolerance {
+            spec,
+            phase,
+            samples,
+            seed,
+            spread,
+            output,
+            dxf,
+            json,
+        } => tolerance::run(
+            &spec,
+            &output,
+            &tolerance::Flags {
+                phase: phase.as_deref(),
+                samples,
+                seed,
+                spread,
+                dxf: dxf.as_deref(),
                 json,
             },
         ),

@@ -241,6 +241,7 @@ impl Loaded {
         self.validate_limits()?;
         self.validate_dynamics()?;
         self.loads()?;
+        self.tolerances()?;
         self.design_input().map(|_| ())
     }
 

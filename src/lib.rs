@@ -15,3 +15,4 @@ pub mod spec;
 pub mod spec_dynamics;
 pub mod spec_engine;
 pub mod spec_loads;
+pub mod spec_tolerance;

@@ -37,6 +37,7 @@ pub mod pair;
 pub mod report;
 pub mod simulate;
 pub mod synth;
+pub mod tolerance;
 pub mod windows;
 
 use crate::error::AppError;
