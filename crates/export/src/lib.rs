@@ -13,6 +13,7 @@ pub mod dynamics;
 mod error;
 pub mod lift_tables;
 pub mod loads;
+pub mod number;
 pub use error::ExportError;
 pub mod part;
 pub mod plot;

@@ -33,11 +33,15 @@ impl Table {
         let mut w = csv::Writer::from_writer(Vec::new());
         // Writing to a Vec cannot fail; a failure would be a bug in csv.
         let _ = w.write_record(&self.header);
-        for r in &self.rows {
-            let _ = w.write_record(r.iter().map(|v| v.to_string()));
-        }
         let bytes = w.into_inner().unwrap_or_default();
-        String::from_utf8(bytes).unwrap_or_default()
+        let mut out = String::from_utf8(bytes).unwrap_or_default();
+        // The rows straight into one buffer (numbers never need quoting): the same text as
+        // the csv writer's from `to_string`, without a `String` per value.
+        out.reserve(self.rows.len() * self.header.len() * 20);
+        for r in &self.rows {
+            crate::number::push_record(&mut out, r);
+        }
+        out
     }
 }
 

@@ -47,9 +47,11 @@ impl Swept {
 /// Each run's `summary.phase_deg` is the angle exactly as given (summaries and file names keep
 /// what the user typed, not its round trip through radians).
 ///
+/// The angles run in parallel ([`crate::par::try_map`]); the runs come back in the order given.
+///
 /// # Errors
 ///
-/// The first failed run ([`Run::simulate`]).
+/// The first failed run in the order given ([`Run::simulate`]).
 pub fn simulate_family(
     design: &Design,
     mech: &Mechanism,
@@ -60,14 +62,11 @@ pub fn simulate_family(
         event: design.event_window(),
         ..*options
     };
-    angles_deg
-        .iter()
-        .map(|&p| {
-            let mut run = Run::simulate(mech, p.to_radians(), &options)?;
-            run.summary.phase_deg = p;
-            Ok(run)
-        })
-        .collect()
+    crate::par::try_map(angles_deg, |&p| {
+        let mut run = Run::simulate(mech, p.to_radians(), &options)?;
+        run.summary.phase_deg = p;
+        Ok(run)
+    })
 }
 
 /// One member of a design's family.

@@ -21,6 +21,7 @@ pub mod limits;
 pub mod loads;
 pub mod measured;
 pub mod pair_optimise;
+pub mod par;
 mod run;
 pub mod superposed;
 pub mod timing;

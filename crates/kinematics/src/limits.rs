@@ -202,10 +202,9 @@ impl Evaluation {
     ) -> Result<Evaluation, KinematicsError> {
         let mech = Mechanism::from_design(&design);
         let runs = simulate_family(&design, &mech, &phases_deg, &options)?;
-        let sweeps = phases_deg
-            .iter()
-            .map(|&p| analysis::sweep(&mech, p.to_radians(), options.step))
-            .collect::<Result<Vec<_>, _>>()?;
+        let sweeps = crate::par::try_map(&phases_deg, |&p| {
+            analysis::sweep(&mech, p.to_radians(), options.step)
+        })?;
         let wc = analysis::working_curvature(&design.working, &design.layout, 200, 1000).map_err(
             |source| KinematicsError::Geometry {
                 what: "working curve zero-lift arc",

@@ -59,8 +59,8 @@
 //! # Speed
 //!
 //! The phases of one evaluation are simulated in parallel on the machine's cores
-//! (`std::thread::scope`: one chunk of phases per core; each phase is one independent
-//! continuation run, so the results do not depend on the split).
+//! ([`crate::par::try_map`], work stealing: each phase is one independent continuation run,
+//! so the results do not depend on which thread runs it).
 
 use crate::analysis::{self, ContourCurvature, Sweep};
 use crate::family::{duration_at_lift, Family, Swept};
@@ -895,30 +895,9 @@ fn simulate_parallel(
         let sweep = analysis::sweep(mech, p.to_radians(), options.step)?;
         Ok((run, sweep))
     };
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let chunk = phases_deg.len().div_ceil(cores.max(1)).max(1);
-    let results: Vec<Result<Vec<(Run, Sweep)>, KinematicsError>> = std::thread::scope(|s| {
-        let handles: Vec<_> = phases_deg
-            .chunks(chunk)
-            .map(|c| s.spawn(move || c.iter().map(|&p| one(p)).collect()))
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| match h.join() {
-                Ok(r) => r,
-                Err(e) => std::panic::resume_unwind(e),
-            })
-            .collect()
-    });
-    let mut runs = Vec::with_capacity(phases_deg.len());
-    let mut sweeps = Vec::with_capacity(phases_deg.len());
-    for r in results {
-        for (run, sweep) in r? {
-            runs.push(run);
-            sweeps.push(sweep);
-        }
-    }
-    Ok((runs, sweeps))
+    Ok(crate::par::try_map(phases_deg, |&p| one(p))?
+        .into_iter()
+        .unzip())
 }
 
 /// Adds the acceleration steps at the seats (each event's lifted branch extrapolated to its

@@ -138,8 +138,9 @@ pub fn judge(
             ..none
         },
     };
-    for &p in phases_deg {
-        let run = Run::simulate(mech, p.to_radians(), opts)?;
+    // The runs in parallel, folded in phase order (the same extremes as one after another).
+    let runs = crate::par::try_map(phases_deg, |&p| Run::simulate(mech, p.to_radians(), opts))?;
+    for (&p, run) in phases_deg.iter().zip(&runs) {
         let at = |i: usize, value: f64| Extreme {
             value,
             phase_deg: p,

@@ -161,10 +161,7 @@ pub fn phase_windows(mech: &Mechanism, o: &WindowOptions) -> Result<PhaseWindows
     let phases: Vec<f64> = (0..=m)
         .map(|k| (a + k as f64 * o.coarse_step_deg).min(b))
         .collect();
-    let mut runs = Vec::with_capacity(phases.len());
-    for &p in &phases {
-        runs.push(run(p)?);
-    }
+    let runs = crate::par::try_map(&phases, |&p| run(p))?;
     // Other events: the lifted intervals outside the main event at the phase where the lift
     // outside it is largest.
     let outside = |r: &Run| -> Vec<Event> {

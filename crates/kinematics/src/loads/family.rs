@@ -54,10 +54,7 @@ impl LoadsFamily {
             });
         }
         let ks = Kinetostatics::new(mech, input)?;
-        let runs = phases_deg
-            .iter()
-            .map(|p| ks.run(p.to_radians(), step))
-            .collect::<Result<Vec<_>, _>>()?;
+        let runs = crate::par::try_map(phases_deg, |p| ks.run(p.to_radians(), step))?;
         let summaries = runs
             .iter()
             .map(|r| speeds_rpm.iter().map(|&n| r.at_speed(n).summary).collect())
