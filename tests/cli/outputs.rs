@@ -121,20 +121,7 @@ fn demo_writes_all_or_nothing() {
 
 #[test]
 fn report_png_renders_into_the_set_and_writes_all_or_nothing() {
-    let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
-    if !Path::new(&chromium).is_file() {
-        // A check that cannot run fails in CI; elsewhere it says so on the raw stderr.
-        assert!(
-            std::env::var_os("HVVT_REQUIRE_BROWSER").is_none() && std::env::var_os("CI").is_none(),
-            "CI (or HVVT_REQUIRE_BROWSER) is set but {chromium} is missing"
-        );
-        use std::io::Write as _;
-        let _ = writeln!(
-            std::io::stderr(),
-            "note: report --png check skipped: {chromium} not found (apt-get install chromium)"
-        );
-        return;
-    }
+    // Rendered in-process (resvg): no browser needed, so this never skips.
     let d = tempfile::tempdir().unwrap();
     let spec = light(d.path(), "opening-duration.toml");
     let out = d.path().join("out");
@@ -159,6 +146,14 @@ fn report_png_renders_into_the_set_and_writes_all_or_nothing() {
     for n in &names {
         let bytes = std::fs::read(png.join(n)).unwrap();
         assert!(bytes.starts_with(b"\x89PNG"), "{n} is not a PNG");
+        // IHDR: a picture of the figure's size, not an empty one.
+        let dim = |k: usize| u32::from_be_bytes(bytes[k..k + 4].try_into().unwrap());
+        assert!(
+            dim(16) >= 100 && dim(20) >= 100,
+            "{n}: {} x {} px",
+            dim(16),
+            dim(20)
+        );
     }
 }
 

@@ -68,6 +68,10 @@ const SKIPPED: &[(&str, &str)] = &[
         "cargo run --example pair_search",
         "an example: .ci/run runs every example",
     ),
+    (
+        "cargo run --release --example perf_check",
+        "an example: .ci/run runs every example",
+    ),
 ];
 
 /// The output directory (or file) each subcommand writes when `-o` is not given.

@@ -17,6 +17,7 @@ pub mod number;
 pub use error::ExportError;
 pub mod part;
 pub mod plot;
+pub mod png;
 pub mod report;
 pub mod shop;
 pub mod summary;

@@ -186,19 +186,21 @@ impl CubicSpline {
         let x0 = self.xs[0];
         let x = match self.period {
             Some(p) => {
-                let r = (x - x0).rem_euclid(p);
+                let r = wrap_period(x - x0, p);
                 x0 + if r >= p { 0.0 } else { r }
             }
             None => x,
         };
         let n = self.coef.len();
-        let k = ((x - x0) * self.cell_scale).floor();
-        let mut i = if k <= 0.0 {
+        // The cell index, truncated (`floor` for what is ≥ 1; below 1 the first piece) without
+        // a call to libm's `floor`.
+        let v = (x - x0) * self.cell_scale;
+        let mut i = if !(v >= 1.0) {
             0
-        } else if k as usize >= self.cell.len() {
+        } else if v as usize >= self.cell.len() {
             n - 1
         } else {
-            self.cell[k as usize] as usize
+            self.cell[v as usize] as usize
         };
         while i + 1 < n && self.xs[i + 1] <= x {
             i += 1;
@@ -236,6 +238,24 @@ impl CubicSpline {
             2.0 * c + 6.0 * t * d,
             6.0 * d,
         )
+    }
+}
+
+/// `d.rem_euclid(p)` (p > 0), the same bits, without `fmod` for the offsets a solve asks
+/// for (within a period either side of the first; `fmod` was a tenth of a forward solve):
+/// in `[0, p)` it is `d` itself; in `(-p, 0)` `fmod` returns `d` and `rem_euclid` adds `p`;
+/// in `[p, 2p)` `fmod` is `d - p`, which is exact there (Sterbenz). Anything else (`-p`
+/// itself, whose remainder is `-0`) goes to `rem_euclid`.
+#[inline]
+fn wrap_period(d: f64, p: f64) -> f64 {
+    if d >= 0.0 && d < p {
+        d
+    } else if d < 0.0 && d > -p {
+        d + p
+    } else if d >= p && d < 2.0 * p {
+        d - p
+    } else {
+        d.rem_euclid(p)
     }
 }
 
@@ -396,5 +416,30 @@ mod tests {
             Err(GeometryError::KnotsNotIncreasing { index: 2 })
         ));
         assert!(CubicSpline::new(&[0.0, 1.0, 2.0, 7.0], &[0.0; 4], Ends::Periodic(TAU)).is_err());
+    }
+
+    #[test]
+    fn wrap_period_is_rem_euclid_bit_for_bit() {
+        let p = std::f64::consts::TAU;
+        let mut x: u64 = 0x1234_5678_9ABC_DEF1;
+        let mut cases = vec![0.0, -0.0, p, -p, 2.0 * p, -2.0 * p, 1e-300, -1e-300];
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            cases.push((x as f64 / u64::MAX as f64 - 0.5) * 6.0 * p);
+        }
+        for k in -3..=3 {
+            let e = f64::from(k) * p;
+            let (lo, hi) = (e - e.abs() * f64::EPSILON, e + e.abs() * f64::EPSILON);
+            cases.extend([lo, e, hi]);
+        }
+        for d in cases {
+            assert_eq!(
+                wrap_period(d, p).to_bits(),
+                d.rem_euclid(p).to_bits(),
+                "{d:e}"
+            );
+        }
     }
 }
