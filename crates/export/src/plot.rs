@@ -30,9 +30,9 @@
 //!
 //! There is no PNG renderer here: plotters' bitmap backend needs a font engine (FreeType and
 //! fontconfig through `font-kit`, or a font file bundled with `ab_glyph`) to draw text, and the
-//! workspace enables only the SVG backend. A PNG of a plot can be produced from the SVG with
-//! headless Chromium (`chromium --headless --screenshot=plot.png --window-size=W,H plot.svg`),
-//! as `tests/browser/check_report.py` does for the whole report.
+//! workspace enables only the SVG backend. A PNG of a plot is rasterised from its SVG by the
+//! `png` module (resvg, in-process: `report --png`); `tests/browser/check_report.py` still
+//! renders the whole report in headless Chromium, as a browser shows it.
 
 use std::fmt;
 
