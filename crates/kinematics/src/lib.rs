@@ -22,6 +22,7 @@ pub mod limits;
 pub mod loads;
 pub mod measured;
 pub mod pair_optimise;
+pub mod par;
 pub mod roundtrip;
 mod run;
 pub mod superposed;
