@@ -10,6 +10,7 @@ mod curve;
 mod error;
 mod point;
 pub mod roots;
+pub mod section;
 mod spline;
 
 pub use circle::{Circle, CircleMeet};
@@ -19,4 +20,5 @@ pub use curve::{
 pub use error::GeometryError;
 pub use point::{wrap_angle, Point, Rigid, Rot, Vec2};
 pub use roots::Root;
+pub use section::{MassProperties, Moments};
 pub use spline::{CubicSpline, Ends, Jet};
