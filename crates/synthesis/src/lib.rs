@@ -14,6 +14,7 @@ pub mod disk;
 mod error;
 pub mod law;
 mod layout;
+pub mod lever_body;
 pub mod lever_rebuild;
 pub mod lift;
 pub mod optimise;
