@@ -38,6 +38,7 @@ fn bench(c: &mut Criterion) {
         cam_keyway: Keyway::Din6885,
         eccentric_keyway: Keyway::Din6885,
         lever_bore: loaded.spec.lever.axle_bore_diameter,
+        lever_body: Some(loaded.lever_body()),
     };
     let parts = drawings(&design, &settings).expect("drawings");
     let dxf = parts

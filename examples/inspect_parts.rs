@@ -37,6 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cam_keyway: Keyway::Din6885,
         eccentric_keyway: Keyway::Din6885,
         lever_bore: loaded.spec.lever.axle_bore_diameter,
+        lever_body: Some(loaded.lever_body()),
     };
     let parts = drawings(&design, &settings)?;
     let (_, cam_dxf) = parts

@@ -281,6 +281,23 @@ impl Loaded {
             self.point("lever.guide_point", g)?;
         }
         self.length("lever.axle_bore_diameter", l.axle_bore_diameter)?;
+        for (field, v) in [
+            ("lever.wall", l.wall),
+            ("lever.fillet", l.fillet),
+            ("lever.runout", l.runout),
+            ("lever.thickness", l.thickness),
+        ] {
+            self.length(field, v)?;
+        }
+        if !(l.density.is_finite() && (100.0..=30_000.0).contains(&l.density)) {
+            return Err(self.error(
+                "lever.density",
+                format!(
+                    "{:?} kg/m³: must be a density from 100 to 30000 kg/m³",
+                    l.density
+                ),
+            ));
+        }
         if let Some(c) = s.guide.center {
             self.point("guide.center", c)?;
         }

@@ -264,6 +264,7 @@ pub fn drawing_settings(
         cam_bore: loaded.spec.cam.bore_diameter,
         eccentric_bore: loaded.spec.eccentric.bore_diameter,
         lever_bore: loaded.spec.lever.axle_bore_diameter,
+        lever_body: Some(loaded.lever_body()),
     })
 }
 

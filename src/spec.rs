@@ -363,10 +363,40 @@ pub struct LeverSpec {
     /// Outline of the lever body: a closed polygon, head frame in the reference configuration.
     #[serde(default, deserialize_with = "crate::bounds::xy_list_opt")]
     pub outline: Option<Vec<[f64; 2]>>,
+    /// The body (docs/lever.md): wall around each axle bore, mm (default 2.5).
+    #[serde(default = "default_wall")]
+    pub wall: f64,
+    /// Fillet radius at each end of the working contour, mm (default 2).
+    #[serde(default = "default_fillet")]
+    pub fillet: f64,
+    /// Straight runout beyond each end of the working contour, mm (default 4).
+    #[serde(default = "default_runout")]
+    pub runout: f64,
+    /// Plate thickness for the mass properties, mm (default 10).
+    #[serde(default = "default_thickness")]
+    pub thickness: f64,
+    /// Density for the mass properties, kg/m³ (default 7850, steel).
+    #[serde(default = "default_density")]
+    pub density: f64,
 }
 
 fn default_axle_bore() -> f64 {
     6.0
+}
+fn default_wall() -> f64 {
+    2.5
+}
+fn default_fillet() -> f64 {
+    2.0
+}
+fn default_runout() -> f64 {
+    4.0
+}
+fn default_thickness() -> f64 {
+    10.0
+}
+fn default_density() -> f64 {
+    7850.0
 }
 
 #[derive(Debug, Deserialize, Default)]
@@ -593,6 +623,23 @@ impl Loaded {
         Outlines {
             lever: conv(&self.spec.lever.outline),
             rocker: conv(&self.spec.rocker.outline),
+        }
+    }
+
+    /// The lever body's dimensions (`[lever]` bore, wall, fillet, runout; the shafts are the
+    /// discs' bores; the clearance is `limits.clearance`), validated by `bounds`.
+    pub fn lever_body(&self) -> hvvt_synthesis::lever_body::BodyInput {
+        let l = &self.spec.lever;
+        hvvt_synthesis::lever_body::BodyInput {
+            bore_diameter: l.axle_bore_diameter,
+            wall: l.wall,
+            fillet: l.fillet,
+            runout: l.runout,
+            shafts: [
+                self.spec.cam.bore_diameter,
+                self.spec.eccentric.bore_diameter,
+            ],
+            clearance: self.limits().clearance,
         }
     }
 

@@ -34,6 +34,9 @@ pub struct DrawingSettings {
     pub eccentric_keyway: Keyway,
     /// Bore of the lever's roller axles, mm.
     pub lever_bore: f64,
+    /// The lever body (`[lever]` wall, fillet, runout; the bore is `lever_bore`): `Some`
+    /// draws the whole part (`part::lever_part`), `None` only the working curve and bores.
+    pub lever_body: Option<hvvt_synthesis::lever_body::BodyInput>,
 }
 
 /// The drawings of a design: the files (name, contents) and one line per part with its arc
@@ -338,6 +341,33 @@ fn eccentric_json(design: &Design, mut disk: serde_json::Value) -> serde_json::V
     disk
 }
 
+/// A lever-body error as the spec field it names.
+fn body_field(e: hvvt_synthesis::SynthesisError) -> ExportError {
+    let field = match &e {
+        hvvt_synthesis::SynthesisError::Layout { field, .. } => [
+            "lever.wall",
+            "lever.fillet",
+            "lever.runout",
+            "lever.axle_bore_diameter",
+            "cam.bore_diameter",
+            "eccentric.bore_diameter",
+        ]
+        .into_iter()
+        .find(|f| f == field)
+        .unwrap_or("lever"),
+        _ => "lever",
+    };
+    let reason = match e {
+        hvvt_synthesis::SynthesisError::Layout { reason, .. } => reason,
+        other => other.to_string(),
+    };
+    ExportError::Field { field, reason }
+}
+
+/// The fit of the lever's axle bores noted on its drawing (ISO 286 hole basis: a needle
+/// bearing's or an axle's press or sliding fit is chosen on the shaft).
+pub const BORE_FIT: &str = "H7";
+
 /// The drawings (DXF and SVG) of cam disc, eccentric disc and lever, and with
 /// [`DrawingSettings::point_spacing`] the contour point lists.
 ///
@@ -461,7 +491,7 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
         .map_err(|e| step("working curve arc fit", e))?;
     let l = &design.layout;
     let bore = opts.lever_bore;
-    let notes = PartNotes {
+    let mut notes = PartNotes {
         part: "intermediate lever".into(),
         design_id: id,
         fit_tolerance_mm: tol,
@@ -480,7 +510,36 @@ pub fn drawings(design: &Design, opts: &DrawingSettings) -> Result<Drawings, Exp
     if l.guided == hvvt_synthesis::Guided::Separate {
         bores.push((l.guide_point, bore));
     }
-    let drawing = lever(&path, &bores, l.guide_point, &notes).map_err(|e| ExportError::Part {
+    let drawing = match &opts.lever_body {
+        None => lever(&path, &bores, l.guide_point, &notes),
+        Some(input) => {
+            let input = hvvt_synthesis::lever_body::BodyInput {
+                bore_diameter: bore,
+                ..*input
+            };
+            let body = hvvt_synthesis::lever_body::LeverBody::build(l, wc, &input, tol)
+                .map_err(body_field)?;
+            lines.push(format!(
+                "lever body: {} arcs, {} lines, {} bores, {} waists",
+                body.outline.arc_count(),
+                body.outline.line_count(),
+                body.bores.len(),
+                body.waists.len()
+            ));
+            for c in &body.conflicts {
+                let note = format!(
+                    "lever body: the shaft of {} comes {:.3} mm from the outline near ({:.3}, {:.3}) \
+                     over the lever's motion, with no room for a waist: the lever must sit axially \
+                     beside that shaft",
+                    c.field, c.gap, c.center.x, c.center.y
+                );
+                notes.extra.push(note.to_uppercase());
+                lines.push(note);
+            }
+            crate::part::lever_part(&body, &path, l.guide_point, BORE_FIT, &notes)
+        }
+    }
+    .map_err(|e| ExportError::Part {
         what: "lever drawing",
         source: Box::new(e),
     })?;

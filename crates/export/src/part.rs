@@ -663,6 +663,127 @@ pub fn lever(
     Ok(d)
 }
 
+/// The drawing of the intermediate lever as a part: its closed outline (`body.outline`, the
+/// working contour with runouts, fillets, bosses and waists) on layer `CONTOUR`, each axle
+/// bore as a closed clockwise pair of half circles on `BORE` (noted with `fit`, e.g. `H7`),
+/// the working contour alone as it was fitted (`working_curve`, the exact part of the
+/// outline the rocker roller runs on, for inspection, not cut) on `WORKING`, the guide point
+/// as a cross on `REFERENCE`, notes on `NOTES`.
+///
+/// # Errors
+///
+/// [`ExportError::InvalidArgument`] for an outline that is not closed and tangent-continuous,
+/// a working curve that is not tangent-continuous, a bore that is not positive or a guide
+/// point that is not finite.
+pub fn lever_part(
+    body: &hvvt_synthesis::lever_body::LeverBody,
+    working_curve: &ArcPath,
+    guide_point: Point,
+    fit: &str,
+    notes: &PartNotes,
+) -> Result<Drawing, ExportError> {
+    if !body.outline.closed {
+        return Err(ExportError::InvalidArgument(
+            "the lever outline must be a closed path".to_string(),
+        ));
+    }
+    check_chain(&body.outline, "the lever outline")?;
+    check_chain(working_curve, "the working curve")?;
+    if !guide_point.is_finite() {
+        return Err(ExportError::InvalidArgument(
+            "the guide point is not finite".to_string(),
+        ));
+    }
+    let mut d = Drawing::new();
+    d.add_layer(LAYER_CONTOUR, 1);
+    d.add_layer(LAYER_BORE, 5);
+    d.add_layer(LAYER_WORKING, 4);
+    d.add_layer(LAYER_REFERENCE, 3);
+    d.add_layer(LAYER_NOTES, 7);
+    let outline = if body.outline.signed_area() < 0.0 {
+        body.outline.reversed()
+    } else {
+        body.outline.clone()
+    };
+    d.push(Entity::Path {
+        layer: LAYER_CONTOUR.to_string(),
+        path: outline,
+    });
+    for &(c, dia) in &body.bores {
+        if !(c.is_finite() && dia > 0.0 && dia.is_finite()) {
+            return Err(ExportError::InvalidArgument(format!(
+                "axle bore at ({}, {}) with diameter {dia} mm",
+                c.x, c.y
+            )));
+        }
+        let hole = plain_bore(0.5 * dia, 0.0);
+        let shift = |p: Point| Point::new(p.x + c.x, p.y + c.y);
+        let segments = hole
+            .segments
+            .iter()
+            .map(|s| match *s {
+                Segment::Arc {
+                    radius,
+                    start,
+                    end,
+                    ccw,
+                    ..
+                } => Segment::Arc {
+                    center: c,
+                    radius,
+                    start: shift(start),
+                    end: shift(end),
+                    ccw,
+                },
+                Segment::Line { start, end } => Segment::Line {
+                    start: shift(start),
+                    end: shift(end),
+                },
+            })
+            .collect();
+        d.push(Entity::Path {
+            layer: LAYER_BORE.to_string(),
+            path: ArcPath {
+                segments,
+                closed: true,
+                max_deviation: 0.0,
+            },
+        });
+    }
+    d.push(Entity::Path {
+        layer: LAYER_WORKING.to_string(),
+        path: working_curve.clone(),
+    });
+    let g = guide_point;
+    let s = 1.5;
+    d.push(Entity::line(
+        LAYER_REFERENCE,
+        Point::new(g.x - s, g.y),
+        Point::new(g.x + s, g.y),
+    ));
+    d.push(Entity::line(
+        LAYER_REFERENCE,
+        Point::new(g.x, g.y - s),
+        Point::new(g.x, g.y + s),
+    ));
+    let mut lines = note_lines(notes, Some(working_curve));
+    lines.push(format!(
+        "OUTLINE (CONTOUR): {} arcs, {} lines; WORKING = the working contour on it, not cut",
+        body.outline.arc_count(),
+        body.outline.line_count()
+    ));
+    let dias: Vec<String> = body
+        .bores
+        .iter()
+        .map(|&(c, dia)| format!("D{} {fit} AT ({:.4}, {:.4})", label_number(dia), c.x, c.y))
+        .collect();
+    lines.push(format!("AXLE BORES (BORE): {}", dias.join("; ")));
+    lines.push(format!("GUIDE POINT: ({:.4}, {:.4}) mm", g.x, g.y));
+    push_notes(&mut d, &lines);
+    d.validate()?;
+    Ok(d)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -32,6 +32,21 @@ pub struct BodyInput {
     pub clearance: f64,
 }
 
+impl Default for BodyInput {
+    /// The documented defaults (docs/spec.md, `[lever]`): 6 mm bores, 2.5 mm wall, 2 mm
+    /// fillets, 4 mm runouts, no shafts, 0.5 mm clearance.
+    fn default() -> Self {
+        BodyInput {
+            bore_diameter: 6.0,
+            wall: 2.5,
+            fillet: 2.0,
+            runout: 4.0,
+            shafts: [None, None],
+            clearance: 0.5,
+        }
+    }
+}
+
 /// The lever body: its outline, bores and the part of the outline the rocker roller runs on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LeverBody {
@@ -44,8 +59,25 @@ pub struct LeverBody {
     pub working: std::ops::Range<usize>,
     /// The waists: (shaft centre in the lever frame at the reference, radius kept clear, mm).
     pub waists: Vec<(Point, f64)>,
+    /// The shafts the body could not be kept clear of with a waist (no room between the
+    /// neighbouring boss or fillet): the lever must then sit axially beside that shaft.
+    pub conflicts: Vec<ShaftConflict>,
     /// Measured deviation of the working contour's arc fit from the exact contour, mm.
     pub fit_deviation: f64,
+}
+
+/// A shaft the body's plane cannot keep clear of.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShaftConflict {
+    /// The spec field of the shaft's diameter (`cam.bore_diameter`, `eccentric.bore_diameter`).
+    pub field: &'static str,
+    /// The point of the shaft's path in the lever frame nearest to the body, mm.
+    pub center: Point,
+    /// The waist radius it would need, mm.
+    pub radius: f64,
+    /// Smallest gap between the shaft and the straight outline there, mm (negative: the
+    /// outline passes through the shaft's path).
+    pub gap: f64,
 }
 
 /// What a waist keeps beyond the shaft radius and the clearance limit, mm.
@@ -171,8 +203,9 @@ impl LeverBody {
     /// # Errors
     ///
     /// [`SynthesisError::Layout`] naming the `lever.*` field: a non-positive or non-finite
-    /// dimension; bosses that overlap so the belt has no tangent; a shaft inside the body; an
-    /// outline that crosses itself; a wall thinner than asked. [`SynthesisError::Geometry`]
+    /// dimension; bosses that overlap so the belt has no tangent; an outline that crosses
+    /// itself; a wall thinner than asked. A shaft with no room for a waist is not an error:
+    /// it is listed in [`LeverBody::conflicts`]. [`SynthesisError::Geometry`]
     /// for a failed fit.
     pub fn build(
         l: &Layout,
@@ -250,6 +283,7 @@ impl LeverBody {
 
         // Waists around the shafts.
         let mut waists = Vec::new();
+        let mut conflicts = Vec::new();
         for (d, center, field) in [
             (input.shafts[0], l.cam.center, "cam.bore_diameter"),
             (
@@ -288,15 +322,16 @@ impl LeverBody {
             if tangent(belt[i], belt[i + 1]).is_none()
                 || tangent(belt[i + 1], belt[i + 2]).is_none()
             {
-                return Err(body_err(
+                // No room for a waist between its neighbours: the body cannot pass this shaft
+                // in its plane. Recorded (and written on the drawing), not hidden.
+                belt.remove(i + 1);
+                conflicts.push(ShaftConflict {
                     field,
-                    format!(
-                        "the lever body cannot pass the shaft: a waist of radius {r:.3} mm \
-                         about ({:.3}, {:.3}) overlaps a boss or fillet; move the shaft or \
-                         the axles apart, or reduce lever.wall",
-                        near.x, near.y
-                    ),
-                ));
+                    center: near,
+                    radius: r,
+                    gap: gap - 0.5 * d,
+                });
+                continue;
             }
             waists.push((near, r));
             drop_enclosed(&mut belt);
@@ -343,6 +378,7 @@ impl LeverBody {
             bores,
             working,
             waists,
+            conflicts,
             fit_deviation,
         };
         body.validate(boss)?;
