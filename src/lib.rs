@@ -13,4 +13,5 @@ pub mod error;
 pub mod settings;
 pub mod spec;
 pub mod spec_dynamics;
+pub mod spec_lever;
 pub mod spec_loads;

@@ -32,7 +32,8 @@ pub const DEFAULT_SPEED_STEP: f64 = 250.0;
 pub struct LoadsSpec {
     pub valve: ValveLoadsSpec,
     pub rocker: BodySpec,
-    pub lever: BodySpec,
+    /// Omitted: the lever's mass properties from its body (`crate::spec_lever`).
+    pub lever: Option<BodySpec>,
     /// Springs on the lever, inline tables (`[{ lever_point, head_point, preload, rate }, …]`).
     #[serde(default)]
     pub lever_springs: Vec<LeverSpringSpec>,
@@ -165,6 +166,8 @@ impl Default for LoadLimitsSpec {
 /// The resolved `[loads]`: the library's input and the limits `hvvt check` holds it to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ResolvedLoads {
+    /// Where the lever's mass, centroid and inertia come from: `[loads.lever]` or the body.
+    pub lever_source: String,
     /// What the kinetostatics needs.
     pub input: LoadsInput,
     /// Stress limits, required speed and the operating speeds.
@@ -221,7 +224,13 @@ impl Loaded {
         let input = LoadsInput {
             valve: self.valve_train(&l.valve)?,
             rocker: body(&l.rocker),
-            lever: body(&l.lever),
+            lever: match &l.lever {
+                Some(b) => body(b),
+                None => {
+                    self.lever_mass([l.widths.cam_roller, l.widths.eccentric_roller])?
+                        .body
+                }
+            },
             lever_springs: self.lever_springs(&l.lever_springs)?,
             widths: ContactWidths {
                 cam_roller: l.widths.cam_roller,
@@ -265,7 +274,15 @@ impl Loaded {
                 format!("must be a positive cam speed in rpm, got {required}"),
             ));
         }
+        let lever_source = match l.lever {
+            Some(_) => "[loads.lever]".to_string(),
+            None => format!(
+                "the lever body (lever.thickness {} mm, lever.density {} kg/m³, rollers as solid discs)",
+                self.spec.lever.thickness, self.spec.lever.density
+            ),
+        };
         Ok(Some(ResolvedLoads {
+            lever_source,
             input,
             limits: LoadLimits {
                 stress: Stresses {

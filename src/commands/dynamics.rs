@@ -68,6 +68,7 @@ pub fn run(spec: &Path, output: &Path, flags: &Flags) -> Result<ExitCode, AppErr
             loaded.path.display()
         )));
     };
+    super::print_lever_source(&loads);
     let dynamics = loaded.dynamics(&loads.limits.speeds_rpm)?;
     let speeds = match flags.rpm {
         Some(r) => parse_rpm(r).map_err(|e| AppError(format!("--rpm {r}: {e}")))?,

@@ -48,6 +48,7 @@ pub fn run(spec: &Path, output: &Path, flags: &Flags) -> Result<ExitCode, AppErr
             loaded.path.display()
         )));
     };
+    super::print_lever_source(&loads);
     let speeds = match flags.rpm {
         Some(r) => parse_rpm(r).map_err(|e| AppError(format!("--rpm {r}: {e}")))?,
         None => vec![loads.top_speed()],

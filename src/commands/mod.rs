@@ -114,6 +114,15 @@ pub(crate) fn add_design_outputs(
     Ok(parts.fits)
 }
 
+/// Prints where the lever's mass properties come from, and their values, to stderr.
+pub(crate) fn print_lever_source(loads: &crate::spec_loads::ResolvedLoads) {
+    let b = &loads.input.lever;
+    eprintln!(
+        "lever mass {:.6} kg, centroid ({:.4}, {:.4}) mm, inertia {:.4} kg·mm² about it: from {}",
+        b.mass, b.centroid.x, b.centroid.y, b.inertia, loads.lever_source
+    );
+}
+
 /// Prints the synthesis notes (derived values, warnings) to stderr.
 pub(crate) fn print_notes(design: &Design) {
     for line in synthesis_notes(design) {

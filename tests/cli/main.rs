@@ -10,6 +10,7 @@ mod errors;
 mod events;
 mod fuzz;
 mod guides;
+mod lever_body;
 mod loads;
 mod optimise;
 mod outputs;

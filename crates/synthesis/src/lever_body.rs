@@ -576,6 +576,42 @@ mod tests {
                 b.outline.distance_to(s)
             );
         }
+        // Area properties against a second method: the outline sampled every 0.01 mm as a
+        // polygon (shoelace and the polygon moments), bores as 2000-gons.
+        let m = b.moments().unwrap();
+        let poly = |pts: &[Point]| {
+            let n = pts.len();
+            let segs = (0..n)
+                .map(|i| Segment::Line {
+                    start: pts[i],
+                    end: pts[(i + 1) % n],
+                })
+                .collect();
+            ArcPath {
+                segments: segs,
+                closed: true,
+                max_deviation: 0.0,
+            }
+        };
+        let holes: Vec<ArcPath> = b
+            .bore_paths()
+            .iter()
+            .map(|h| poly(&h.sample(0.01)))
+            .collect();
+        let q = Moments::with_holes(&poly(&b.outline.sample(0.01)), &holes).unwrap();
+        assert!(
+            (q.area - m.area).abs() < 1e-5 * m.area,
+            "{} {}",
+            q.area,
+            m.area
+        );
+        let (gm, gq) = (m.centroid().unwrap(), q.centroid().unwrap());
+        assert!(gm.distance(gq) < 1e-4, "{gm:?} {gq:?}");
+        let (jm, jq) = (
+            m.polar_about_centroid().unwrap(),
+            q.polar_about_centroid().unwrap(),
+        );
+        assert!((jm - jq).abs() < 1e-5 * jm, "{jm} {jq}");
         // The runouts are straight and as long as asked.
         let w = &b.outline.segments[b.working.clone()];
         assert!((w[0].length() - 4.0).abs() < 1e-12);
