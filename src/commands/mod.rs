@@ -148,6 +148,16 @@ pub(crate) fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluatio
         &loaded.limits(),
         &loaded.outlines(),
     )?;
+    // The drawn lever body's rows (docs/lever.md).
+    let body = loaded.lever_body_of(&ev.design)?;
+    let shafts: Vec<(&str, f64)> = [
+        ("cam", loaded.spec.cam.bore_diameter),
+        ("eccentric", loaded.spec.eccentric.bore_diameter),
+    ]
+    .into_iter()
+    .filter_map(|(n, d)| d.map(|d| (n, d)))
+    .collect();
+    ev.add_body(&body, &shafts, loaded.limits().clearance);
     if let Some(l) = loads {
         ev.add_loads(&l.input, &l.limits).map_err(|e| match e {
             e @ hvvt_kinematics::KinematicsError::Loads { .. } => {

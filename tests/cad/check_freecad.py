@@ -16,7 +16,9 @@ For every file, imported by FreeCAD's built-in C++ importer (Import.readDXF, the
   one closed wire inside the contour; the bounding box of the contour matches the CSV's (a file
   read in the wrong unit fails here);
 - the lever (`lever.dxf`): the WORKING layer's edges form one open wire that starts and ends at the
-  CSV's first and last point and passes within the tolerance of every Nth CSV point;
+  CSV's first and last point and passes within the tolerance of every Nth CSV point; the CONTOUR
+  layer is one closed wire, each BORE a closed wire, and the face of the contour minus the bores
+  has the area, centroid and polar moment the SECTION note states;
 - the notes import (TEXT as annotations) and state the fit tolerance, which is the tolerance used
   unless --tol is given;
 - the importer prints no complaint (FreeCAD 0.20 says "CDxfRead::DoRead() Failed to read layer"
@@ -167,6 +169,40 @@ def in_freecad(job):
                 d = max_distance(wire, sample)
                 check("CSV points lie on the working path within tol", d <= tol + 1e-6,
                       max_distance_mm=d, points=len(sample), length_mm=wire.Length)
+                # The whole body (issue 28): CONTOUR one closed wire, the bores inside it, and the
+                # face minus the bores has the area, centroid and polar moment the notes state
+                # (hvvt's closed-form Green's-theorem figures against FreeCAD's face properties).
+                if not check("CONTOUR layer imported", "CONTOUR" in layers, layers=sorted(layers)):
+                    continue
+                cw = [Part.Wire(w) for w in Part.sortEdges(layers["CONTOUR"].Edges)]
+                ok = len(cw) == 1 and cw[0].isClosed()
+                check("CONTOUR is one closed wire", ok, wires=len(cw))
+                if not ok or not check("BORE layer imported", "BORE" in layers):
+                    continue
+                bw = [Part.Wire(w) for w in Part.sortEdges(layers["BORE"].Edges)]
+                check("each bore is a closed wire", all(w.isClosed() for w in bw), wires=len(bw))
+                shape = Part.Face(cw[0])
+                for w in bw:
+                    shape = shape.cut(Part.Face(w))
+                if not check("contour minus bores is one face", len(shape.Faces) == 1,
+                             faces=len(shape.Faces)):
+                    continue
+                face = shape.Faces[0]
+                hits = [n for n in notes if n.startswith("SECTION (CONTOUR MINUS BORES):")]
+                if not check("notes state the section", hits):
+                    continue
+                nums = [float(t) for t in hits[0].replace("(", " ").replace(")", " ").replace(",", " ").split()
+                        if t.replace(".", "", 1).replace("-", "", 1).isdigit()]
+                area, cx, cy, polar = nums[0], nums[1], nums[2], nums[3]
+                fa = abs(face.Area)
+                g = face.CenterOfMass
+                j = face.MatrixOfInertia.A33
+                check("body area matches the notes", abs(fa - area) <= 1e-3 + 1e-6 * area,
+                      freecad_mm2=fa, notes_mm2=area)
+                check("body centroid matches the notes", math.hypot(g.x - cx, g.y - cy) <= 1e-3,
+                      freecad=[g.x, g.y], notes=[cx, cy])
+                check("body polar moment matches the notes", abs(j - polar) <= 0.01 + 1e-6 * polar,
+                      freecad_mm4=j, notes_mm4=polar)
             r["ok"] = all(c["ok"] for c in r["checks"])
         except Exception as e:  # reported as a failed file, never swallowed
             r["error"] = f"{type(e).__name__}: {e}"

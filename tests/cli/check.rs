@@ -28,8 +28,19 @@ fn reference_profile_passes_every_limit() {
     let out = hvvt(&["check", spec.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{text}");
-    assert!(text.contains("all 25 limits hold"), "{text}");
+    // 25 rows and the drawn lever body's two: the rocker roller, the cam shaft (the eccentric
+    // shaft cannot share the body's plane: docs/lever.md).
+    assert!(text.contains("all 27 limits hold"), "{text}");
     assert!(text.contains("clearance.cam_lever"), "{text}");
+    assert!(
+        text.contains("clearance.rocker_roller_lever_body"),
+        "{text}"
+    );
+    assert!(text.contains("clearance.cam_shaft_lever_body"), "{text}");
+    assert!(
+        !text.contains("clearance.eccentric_shaft_lever_body"),
+        "{text}"
+    );
     let json = hvvt(&["check", spec.to_str().unwrap(), "--json"]);
     assert_eq!(json.status.code(), Some(0));
     assert!(failing(&json).is_empty());

@@ -191,7 +191,8 @@ fn exhaust_second_event_check_is_what_its_top_says() {
     );
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let rows = v["limits"].as_array().unwrap();
-    assert_eq!(rows.len(), 14);
+    // 14 and the drawn lever body's two clearance rows (docs/lever.md).
+    assert_eq!(rows.len(), 16);
     assert!(rows.iter().all(|r| r["pass"].as_bool().unwrap()));
     let value = |name: &str| {
         let r = rows.iter().find(|r| r["name"] == name).unwrap();
@@ -243,7 +244,8 @@ fn second_event_check_is_what_its_top_says() {
     assert_eq!(o.status.code(), Some(1));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let rows = v["limits"].as_array().unwrap();
-    assert_eq!(rows.len(), 23);
+    // 23 and the drawn lever body's two clearance rows (docs/lever.md).
+    assert_eq!(rows.len(), 25);
     let failed: Vec<&str> = rows
         .iter()
         .filter(|r| !r["pass"].as_bool().unwrap())

@@ -144,7 +144,7 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         heading: "Layout".into(),
         blocks: vec![
             Block::Paragraph(format!(
-                "To scale (millimetres, head frame, y up) at {} {:.1}° and cam angle {:.1}° (maximum lift of that {}){}: cam (blue) and eccentric (orange) contours, rollers, the lever (grey) through the cam- and eccentric-roller axles and along its working curve, the rocker (green) with roller and pad, the guide circle of G (dashed).",
+                "To scale (millimetres, head frame, y up) at {} {:.1}° and cam angle {:.1}° (maximum lift of that {}){}: cam (blue) and eccentric (orange) contours, rollers, the lever (grey: its drawn body, or a sketch through the two roller axles and along its working curve), the rocker (green) with roller and pad, the guide circle of G (dashed).",
                 ev.swept().noun(),
                 draw_phase.to_degrees(),
                 draw_theta.to_degrees(),
@@ -828,8 +828,21 @@ fn layout_drawing(ev: &Evaluation, phase: f64, theta: f64) -> (String, String) {
                 .iter()
                 .map(|x| s.pose.apply(x.contour))
                 .collect();
-            let mut lever = vec![s.p1, s.p2];
-            lever.extend(wc.iter().rev().copied());
+            // The drawn body where the evaluation has it, else the triangle-like sketch through
+            // the two axles and along the working curve.
+            let lever: Vec<Point> = match &ev.body {
+                Some(b) => b
+                    .outline
+                    .sample(0.25)
+                    .into_iter()
+                    .map(|p| s.pose.apply(p))
+                    .collect(),
+                None => {
+                    let mut v = vec![s.p1, s.p2];
+                    v.extend(wc.iter().rev().copied());
+                    v
+                }
+            };
             body += &polyline(
                 &lever,
                 "fill=\"#e6e6e6\" fill-opacity=\"0.8\" stroke=\"#555\" stroke-width=\"0.4\"",

@@ -778,6 +778,15 @@ pub fn lever_part(
         .map(|&(c, dia)| format!("D{} {fit} AT ({:.4}, {:.4})", label_number(dia), c.x, c.y))
         .collect();
     lines.push(format!("AXLE BORES (BORE): {}", dias.join("; ")));
+    let m = body
+        .moments()
+        .map_err(|e| ExportError::InvalidArgument(format!("the lever outline's area: {e}")))?;
+    if let (Some(c), Some(j)) = (m.centroid(), m.polar_about_centroid()) {
+        lines.push(format!(
+            "SECTION (CONTOUR MINUS BORES): AREA {:.4} MM2, CENTROID ({:.4}, {:.4}) MM, POLAR MOMENT {:.2} MM4 ABOUT IT",
+            m.area, c.x, c.y, j
+        ));
+    }
     lines.push(format!("GUIDE POINT: ({:.4}, {:.4}) mm", g.x, g.y));
     push_notes(&mut d, &lines);
     d.validate()?;

@@ -23,6 +23,8 @@
 
 mod clearance;
 pub use clearance::{clearance, Body, Clearance, Disk};
+mod body_gap;
+pub use body_gap::{body_gap, Obstacle};
 
 use crate::events::SEATED_LIFT;
 use crate::{Eccentric, Hint, KinematicsError, Mechanism, Run, State};

@@ -12,6 +12,7 @@
 
 pub mod analysis;
 pub mod asmade;
+mod body_rows;
 pub mod dynamics;
 mod error;
 pub mod events;

@@ -171,6 +171,8 @@ pub struct Evaluation {
     /// The periodic dynamics over the phases and the speed range, when the spec asks for them
     /// ([`Evaluation::add_dynamics`]).
     pub dynamics: Option<crate::dynamics::DynamicsFamily>,
+    /// The drawn lever body, when its rows were added ([`Evaluation::add_body`]).
+    pub body: Option<hvvt_synthesis::lever_body::LeverBody>,
 }
 
 /// The load limits of `hvvt check` (DESIGN §10); the smallest contact force is the loads
@@ -241,6 +243,7 @@ impl Evaluation {
             rows,
             loads: None,
             dynamics: None,
+            body: None,
         })
     }
 
