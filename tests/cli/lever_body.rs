@@ -96,3 +96,58 @@ fn loads_take_the_mass_of_the_drawn_body_unless_the_spec_types_it() {
         "{line}"
     );
 }
+
+#[test]
+fn body_rows_hold_their_closed_form_and_bad_body_fields_are_located() {
+    // At full lift the roller touches the working contour's end; the flank begins after the
+    // straight runout, √(r3² + runout²) − r3 from the roller: 0.944 mm for 8 mm and 4 mm.
+    let spec = crate::profile("opening-duration.toml");
+    let o = hvvt(&["check", &spec.to_string_lossy(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let row = |name: &str| {
+        v["limits"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["name"] == name)
+            .unwrap_or_else(|| panic!("no row {name}"))
+            .clone()
+    };
+    let gap = row("clearance.rocker_roller_lever_body")["value"]
+        .as_f64()
+        .unwrap();
+    let want = (64.0f64 + 16.0).sqrt() - 8.0;
+    assert!((gap - want).abs() < 1e-6, "{gap} vs {want}");
+    assert!(
+        row("clearance.cam_shaft_lever_body")["value"]
+            .as_f64()
+            .unwrap()
+            > 0.5
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    for (to, field) in [
+        ("wall = -1.0\n", "lever.wall"),
+        ("fillet = nan\n", "lever.fillet"),
+        ("density = 1e9\n", "lever.density"),
+        // Bosses so large that they swallow the working contour: no simple outline.
+        ("wall = 40.0\n", "lever.wall"),
+    ] {
+        let spec = variant(
+            dir.path(),
+            "eccentric_roller = [22.0, 33.0] # P2",
+            &format!("{to}eccentric_roller = [22.0, 33.0] # P2"),
+        );
+        let out = dir.path().join("x");
+        let o = hvvt(&[
+            "synth",
+            &spec.to_string_lossy(),
+            "-o",
+            &out.to_string_lossy(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        assert!(err.contains(field), "{to}: {err}");
+        assert!(!out.exists(), "{to}: partial output");
+    }
+}
