@@ -698,8 +698,9 @@ fn bad_lever_files_give_located_errors() {
     std::fs::write(&csv, "x_mm,y_mm\n1,2\n3,nan\n").unwrap();
     let dxf = d.join("lever_bad.dxf");
     let good = std::fs::read_to_string(d.join("lever.dxf")).unwrap();
-    // The first ARC's first x coordinate made unreadable.
-    let k = good.find("\nARC\n").unwrap();
+    // The first working-curve ARC's first x coordinate made unreadable (the body's outline on
+    // CONTOUR comes first in the file; inspect reads the WORKING layer).
+    let k = good.find("\nARC\n  8\nWORKING\n").unwrap();
     let j = k + good[k..].find("\n 10\n").unwrap() + 5;
     let end = j + good[j..].find('\n').unwrap();
     // The reader names the line the entity starts on (its `0` group code's) and the group.

@@ -768,7 +768,7 @@ pub fn lever_part(
     ));
     let mut lines = note_lines(notes, Some(working_curve));
     lines.push(format!(
-        "OUTLINE (CONTOUR): {} arcs, {} lines; WORKING = the working contour on it, not cut",
+        "OUTLINE (CONTOUR): {} arcs, {} lines; the working contour also alone on its own layer, not cut",
         body.outline.arc_count(),
         body.outline.line_count()
     ));

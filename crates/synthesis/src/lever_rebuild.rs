@@ -187,14 +187,20 @@ impl WorkingDatum {
 }
 
 /// The points of a lever file that lie on the working curve: those whose nominal foot is
-/// interior and within `capture` mm of it. Returns them with the count left out (a drawing of
-/// the whole lever from another CAM tool has flanks, bores and a back the working curve is no
-/// part of).
+/// on the drawn range (`−1 ≤ t ≤ 1`: the zero-lift arc's drawn span to full lift; beyond
+/// either end the lever body's straight runout continues the contour, docs/lever.md) and
+/// within `capture` mm of it. Returns them with the
+/// count left out (a drawing of the whole lever has flanks, runouts, bores and a back the
+/// working curve is no part of).
 pub fn working_points(points: &[Point], datum: &WorkingDatum, capture: f64) -> (Vec<Point>, usize) {
     let kept: Vec<Point> = points
         .iter()
         .copied()
-        .filter(|&p| datum.foot(p).is_some_and(|f| f.distance.abs() <= capture))
+        .filter(|&p| {
+            datum
+                .foot(p)
+                .is_some_and(|f| (-1.0..=1.0).contains(&f.t) && f.distance.abs() <= capture)
+        })
         .collect();
     let left = points.len() - kept.len();
     (kept, left)
