@@ -13,7 +13,11 @@ impl Evaluation {
     /// mm over every solved position of the evaluation; keeps the body ([`Evaluation::body`])
     /// for the report's layout drawing.
     pub fn add_body(&mut self, body: &LeverBody, shafts: &[(&str, f64)], limit: f64) {
-        let region = body.outline.sample(0.1);
+        // The containment polygon, at most ~400 points (the distances are exact per segment;
+        // this only decides whether a shaft's centre is inside the body).
+        let region = body
+            .outline
+            .sample((body.outline.length() / 400.0).max(0.5));
         let swept = self.swept().noun();
         let l = &self.mech.layout;
         let mut push = |name: String, what: String, c: Option<crate::analysis::Clearance>| {

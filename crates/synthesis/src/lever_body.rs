@@ -404,7 +404,10 @@ impl LeverBody {
                     u.cross(v).atan2(u.dot(v))
                 })
                 .sum::<f64>();
-        let pts = self.outline.sample(0.25);
+        // At most ~2000 points whatever the part's size: the crossing test is quadratic.
+        let pts = self
+            .outline
+            .sample((self.outline.length() / 2000.0).max(0.25));
         if (turn - std::f64::consts::TAU).abs() > 1e-6 || crosses(&pts) {
             return Err(body_err(
                 "lever.wall",
