@@ -39,6 +39,7 @@ fn bench(c: &mut Criterion) {
         eccentric_keyway: Keyway::Din6885,
         lever_bore: loaded.spec.lever.axle_bore_diameter,
         part_notes: Vec::new(),
+        lever_body: Some(loaded.lever_body()),
     };
     let parts = drawings(&design, &settings).expect("drawings");
     let dxf = parts

@@ -41,6 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eccentric_keyway: Keyway::Din6885,
         lever_bore: loaded.spec.lever.axle_bore_diameter,
         part_notes: Vec::new(),
+        lever_body: Some(loaded.lever_body()),
     };
     let parts = drawings(&design, &settings)?;
     for line in &parts.fits {

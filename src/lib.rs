@@ -14,5 +14,6 @@ pub mod settings;
 pub mod spec;
 pub mod spec_dynamics;
 pub mod spec_engine;
+pub mod spec_lever;
 pub mod spec_loads;
 pub mod spec_tolerance;

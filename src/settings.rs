@@ -265,6 +265,7 @@ pub fn drawing_settings(
         eccentric_bore: loaded.spec.eccentric.bore_diameter,
         lever_bore: loaded.spec.lever.axle_bore_diameter,
         part_notes: Vec::new(),
+        lever_body: Some(loaded.lever_body()),
     })
 }
 

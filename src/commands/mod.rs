@@ -116,6 +116,15 @@ pub(crate) fn add_design_outputs(
     Ok(parts.fits)
 }
 
+/// Prints where the lever's mass properties come from, and their values, to stderr.
+pub(crate) fn print_lever_source(loads: &crate::spec_loads::ResolvedLoads) {
+    let b = &loads.input.lever;
+    eprintln!(
+        "lever mass {:.6} kg, centroid ({:.4}, {:.4}) mm, inertia {:.4} kg·mm² about it: from {}",
+        b.mass, b.centroid.x, b.centroid.y, b.inertia, loads.lever_source
+    );
+}
+
 /// Prints the synthesis notes (derived values, warnings) to stderr.
 pub(crate) fn print_notes(design: &Design) {
     for line in synthesis_notes(design) {
@@ -141,6 +150,16 @@ pub(crate) fn evaluate(loaded: &Loaded, phase: Option<&str>) -> Result<Evaluatio
         &loaded.limits(),
         &loaded.outlines(),
     )?;
+    // The drawn lever body's rows (docs/lever.md).
+    let body = loaded.lever_body_of(&ev.design)?;
+    let shafts: Vec<(&str, f64)> = [
+        ("cam", loaded.spec.cam.bore_diameter),
+        ("eccentric", loaded.spec.eccentric.bore_diameter),
+    ]
+    .into_iter()
+    .filter_map(|(n, d)| d.map(|d| (n, d)))
+    .collect();
+    ev.add_body(&body, &shafts, loaded.limits().clearance);
     if let Some(l) = loads {
         ev.add_loads(&l.input, &l.limits).map_err(|e| match e {
             e @ hvvt_kinematics::KinematicsError::Loads { .. } => {

@@ -12,6 +12,7 @@ mod events;
 mod fuzz;
 mod guides;
 mod hostile;
+mod lever_body;
 mod loads;
 mod optimise;
 mod outputs;

@@ -12,6 +12,7 @@
 
 pub mod analysis;
 pub mod asmade;
+mod body_rows;
 mod branch;
 pub mod dynamics;
 mod error;
