@@ -239,10 +239,10 @@ pub enum Command {
         #[arg(long, visible_alias = "control", allow_hyphen_values = true)]
         phase: Option<String>,
         /// Monte Carlo assemblies per phase (0: none). Default `tolerances.samples`, else 400.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         samples: Option<usize>,
         /// Seed of the Monte Carlo streams. Default `tolerances.seed`, else 1.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         seed: Option<u64>,
         /// The lift spread to allocate for, ± percent of the smallest maximum lift. Default
         /// `tolerances.spread`, else 5.

@@ -79,6 +79,18 @@ pub fn xy_list_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<[f64; 2
         .map_err(serde::de::Error::custom)
 }
 
+/// Three numbers `[a, b, c]`, exactly (a fourth is an error, not dropped), optional.
+pub fn xyz_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 3]>, D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    match v.as_slice() {
+        [a, b, c] => Ok(Some([*a, *b, *c])),
+        _ => Err(serde::de::Error::custom(format!(
+            "expected exactly 3 numbers, got {}",
+            v.len()
+        ))),
+    }
+}
+
 fn exact2(v: &[f64]) -> Result<[f64; 2], String> {
     match v {
         [a, b] => Ok([*a, *b]),
@@ -767,11 +779,23 @@ mod tests {
             }
             let text = std::fs::read_to_string(&path).unwrap();
             let lines: Vec<&str> = text.lines().collect();
-            for (i, l) in lines.iter().enumerate() {
-                let l = l.trim();
+            // Only the fields of structs that derive Deserialize: resolved structs are not read.
+            let (mut derive, mut inside) = (false, false);
+            for (i, raw) in lines.iter().enumerate() {
+                let l = raw.trim();
+                if raw.starts_with("#[derive(") {
+                    derive = raw.contains("Deserialize");
+                } else if raw.starts_with("pub struct") || raw.starts_with("struct") {
+                    inside = derive && !raw.trim_end().ends_with(';');
+                    derive = false;
+                } else if raw.starts_with('}') {
+                    inside = false;
+                } else if !raw.starts_with("#[") && !raw.starts_with("///") {
+                    derive = false;
+                }
                 let is_field =
                     l.starts_with("pub ") && !l.starts_with("pub fn") && l.ends_with(',');
-                if !(is_field && l.contains("[f64; ")) {
+                if !(inside && is_field && l.contains("[f64; ")) {
                     continue;
                 }
                 fields += 1;

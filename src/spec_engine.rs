@@ -31,6 +31,7 @@ pub struct CylinderSpec {
     #[serde(default)]
     pub adiabatic: bool,
     /// FMEP `c0 + c1·n/1000 + c2·(n/1000)²`, bar; default [0.97, 0.15, 0.05].
+    #[serde(default, deserialize_with = "crate::bounds::xyz_opt")]
     pub friction: Option<[f64; 3]>,
 }
 
@@ -53,6 +54,7 @@ pub struct PointSpec {
     /// Target net IMEP, bar.
     pub imep: Option<f64>,
     /// Intake pressures the load solve may use, bar; default [0.1, 2.5].
+    #[serde(default, deserialize_with = "crate::bounds::xy_opt")]
     pub pressure_range: Option<[f64; 2]>,
     /// bar; default 0.001.
     pub load_tolerance: Option<f64>,
@@ -69,6 +71,7 @@ pub struct SideSpec {
     /// cm³; default 50.
     pub port_volume: Option<f64>,
     /// Rows `[L/D, Cd]`.
+    #[serde(default, deserialize_with = "crate::bounds::xy_list_opt")]
     pub discharge: Option<Vec<[f64; 2]>>,
     /// The other side's lift table: a CSV of `crank_angle_deg,lift_mm` from gas-exchange
     /// TDC, relative to the spec's directory.

@@ -1,10 +1,11 @@
 //! Many operating points at once (e.g. one per phase of a variable valve train), each
 //! computed on its own (no warm start: a point's result never depends on the others), on
-//! scoped threads; and the window of a quantity along the sweep.
+//! rayon; and the window of a quantity along the sweep.
 
 use crate::cycle::{CycleResult, Engine, Solver};
 use crate::load::{solve_load, Load};
 use crate::EngineError;
+use rayon::prelude::*;
 
 /// One operating point of a sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,29 +49,18 @@ pub fn run_all(
         };
         out.map_err(|err| (*label, err))
     };
-    let threads = threads.clamp(1, points.len().max(1));
-    let chunk = points.len().div_ceil(threads).max(1);
-    let results: Vec<Vec<Result<OperatingPoint, (f64, EngineError)>>> = std::thread::scope(|s| {
-        let handles: Vec<_> = points
-            .chunks(chunk)
-            .map(|c| s.spawn(move || c.iter().map(one).collect::<Vec<_>>()))
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join()
-                    .unwrap_or_else(|_| vec![Err((f64::NAN, panic_error()))])
-            })
-            .collect()
-    });
-    results.into_iter().flatten().collect()
-}
-
-fn panic_error() -> EngineError {
-    EngineError::Integration {
-        crank_deg: f64::NAN,
-        reason: "a worker thread panicked".into(),
-    }
+    // Work-stealing on a pool of `threads` (the other sweeps' crate, rayon): results in the
+    // order of `points`, each point independent of the others.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.clamp(1, points.len().max(1)))
+        .build();
+    // Every result kept in order, then the first error in label order (rayon's own Result
+    // collect would return whichever error a thread met first).
+    let all: Vec<Result<OperatingPoint, (f64, EngineError)>> = match pool {
+        Ok(pool) => pool.install(|| points.par_iter().map(one).collect()),
+        Err(_) => points.iter().map(one).collect(),
+    };
+    all.into_iter().collect()
 }
 
 /// The window of a quantity along a sweep: from the label where it crosses `from` next to
