@@ -262,10 +262,19 @@ impl Loaded {
     fn validate_optimise_names(&self) -> Check {
         let o = &self.spec.optimise;
         let one_of = |field: &str, v: &Option<String>, names: &[&str]| match v {
-            Some(v) if !names.iter().any(|n| v.trim().eq_ignore_ascii_case(n)) => Err(self.error(
-                field,
-                format!("unknown value \"{}\" (use {})", short(v), names.join(", ")),
-            )),
+            // Worded as `optimise` words them.
+            Some(v) if !names.iter().any(|n| v.trim().eq_ignore_ascii_case(n)) => {
+                let word = field.trim_start_matches("optimise.");
+                let names: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+                Err(self.error(
+                    field,
+                    format!(
+                        "unknown {word} \"{}\" (use {})",
+                        short(v),
+                        names.join(" or ")
+                    ),
+                ))
+            }
             _ => Ok(()),
         };
         one_of("optimise.curve", &o.curve, &["cam", "eccentric"])?;

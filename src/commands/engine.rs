@@ -18,25 +18,25 @@ use hvvt_kinematics::{simulate_family, Mechanism};
 use std::path::Path;
 use std::process::ExitCode;
 
-/// Runs `hvvt engine SPEC [--phase P] [-o DIR] [--json]`.
+/// The gas exchange at every phase of the sweep, the residual-gas window along it and the
+/// engine's description for the text.
+pub(crate) struct Study {
+    pub results: Vec<hvvt_engine::OperatingPoint>,
+    pub window: Option<hvvt_engine::Window>,
+    pub note: String,
+}
+
+/// Runs the engine loop of `loaded` over `phase` (the spec's sweep by default).
 ///
 /// # Errors
 ///
-/// Bad input (the spec, `[engine]`, the other side's lift table, `--phase`), a design that
-/// cannot trap a charge, a load target out of reach, a failed cycle, a write failure (nothing
-/// is written then).
-pub fn run(
-    spec: &Path,
-    phase: Option<&str>,
-    output: &Path,
-    json: bool,
-) -> Result<ExitCode, AppError> {
-    let loaded = Loaded::read(spec)?;
+/// As [`run`], before anything is written.
+pub(crate) fn study(loaded: &Loaded, phase: Option<&str>) -> Result<Study, AppError> {
     let setup = loaded.engine_setup()?;
     let timing = loaded
         .engine()
         .ok_or_else(|| AppError("engine: missing [engine]".into()))?;
-    let settings = SimSettings::resolve(&loaded, phase, None, None)?;
+    let settings = SimSettings::resolve(loaded, phase, None, None)?;
     let design = loaded.synthesize()?;
     let mech = Mechanism::from_design(&design);
     let runs = simulate_family(&design, &mech, &settings.phases_deg, &settings.options)?;
@@ -65,20 +65,7 @@ pub fn run(
     })?;
     let labels: Vec<f64> = results.iter().map(|p| p.label).collect();
     let residual: Vec<f64> = results.iter().map(|p| p.cycle.residual_fraction).collect();
-    let win = window(&labels, &residual, RESIDUAL_WINDOW_FROM);
-    let mut out = Outputs::new();
-    for p in &results {
-        out.add(
-            output.join(trace_file_name(p.label)),
-            trace_table(p).to_csv(),
-        );
-    }
-    let doc = summary_json(&results, win.as_ref());
-    let text = to_json(&doc).map_err(|e| AppError(format!("engine.json: {e}")))?;
-    out.add(output.join("engine.json"), format!("{text}\n"));
-    for (name, svg) in charts(&results, win.as_ref()).map_err(|e| AppError(e.to_string()))? {
-        out.add(output.join(name), svg);
-    }
+    let window = window(&labels, &residual, RESIDUAL_WINDOW_FROM);
     let e = &setup.engine;
     let note = format!(
         "bore {:.1} mm, stroke {:.1} mm, con-rod {:.1} mm, compression ratio {}, {} rpm, exhaust \
@@ -100,6 +87,45 @@ pub fn run(
         },
         side
     );
+    Ok(Study {
+        results,
+        window,
+        note,
+    })
+}
+
+/// Runs `hvvt engine SPEC [--phase P] [-o DIR] [--json]`.
+///
+/// # Errors
+///
+/// Bad input (the spec, `[engine]`, the other side's lift table, `--phase`), a design that
+/// cannot trap a charge, a load target out of reach, a failed cycle, a write failure (nothing
+/// is written then).
+pub fn run(
+    spec: &Path,
+    phase: Option<&str>,
+    output: &Path,
+    json: bool,
+) -> Result<ExitCode, AppError> {
+    let loaded = Loaded::read(spec)?;
+    let Study {
+        results,
+        window: win,
+        note,
+    } = study(&loaded, phase)?;
+    let mut out = Outputs::new();
+    for p in &results {
+        out.add(
+            output.join(trace_file_name(p.label)),
+            trace_table(p).to_csv(),
+        );
+    }
+    let doc = summary_json(&results, win.as_ref());
+    let text = to_json(&doc).map_err(|e| AppError(format!("engine.json: {e}")))?;
+    out.add(output.join("engine.json"), format!("{text}\n"));
+    for (name, svg) in charts(&results, win.as_ref()).map_err(|e| AppError(e.to_string()))? {
+        out.add(output.join(name), svg);
+    }
     let section =
         report_section(&results, win.as_ref(), &note).map_err(|e| AppError(e.to_string()))?;
     let report = Report {

@@ -28,6 +28,7 @@ pub fn run(
         source: loaded.path.display().to_string(),
         limits: loaded.limits(),
         engine: loaded.engine(),
+        extra_sections: engine_section(&loaded, phase)?.into_iter().collect(),
     };
     let report = design_report(&ev, &meta).map_err(|e| AppError(e.to_string()))?;
     let mut out = Outputs::new();
@@ -51,4 +52,24 @@ pub fn run(
         outln!("wrote {} PNGs to {}", report.figures.len(), dir.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The engine loop's section (docs/engine.md) when the spec describes the engine
+/// (`[engine.cylinder]`), over the report's phases: the paper's Figure 15 in kind.
+fn engine_section(
+    loaded: &Loaded,
+    phase: Option<&str>,
+) -> Result<Option<hvvt_export::report::Section>, AppError> {
+    if loaded
+        .spec
+        .engine
+        .as_ref()
+        .is_none_or(|e| e.cylinder.is_none())
+    {
+        return Ok(None);
+    }
+    let s = super::engine::study(loaded, phase)?;
+    hvvt_export::engine::report_section(&s.results, s.window.as_ref(), &s.note)
+        .map(Some)
+        .map_err(|e| AppError(e.to_string()))
 }

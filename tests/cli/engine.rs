@@ -219,3 +219,30 @@ fn other_side_as_a_spec_equals_its_lift_table() {
     };
     assert_eq!(run(&by_table, "a"), run(&by_spec, "b"));
 }
+
+/// `hvvt report` carries the engine loop's section (Figure 15 in kind) when the spec describes
+/// the engine, over the report's own phases, and none when it does not.
+#[test]
+fn the_report_has_the_engine_section_when_the_spec_describes_the_engine() {
+    let d = tempfile::tempdir().unwrap();
+    let run = |profile_name: &str| {
+        let out = d.path().join(format!("{profile_name}.html"));
+        let o = crate::hvvt(&[
+            "report",
+            crate::profile(profile_name).to_str().unwrap(),
+            "--phase",
+            "60:90:30",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let with = run("exhaust-second-event.toml");
+    assert!(
+        with.contains("Gas exchange of one cylinder"),
+        "no engine section"
+    );
+    let without = run("opening-duration.toml");
+    assert!(!without.contains("Gas exchange of one cylinder"));
+}

@@ -46,6 +46,9 @@ pub struct ReportMeta {
     /// The engine timing (`[engine]`): with it the lift families are drawn against the crank
     /// angle from gas-exchange TDC and the events table says which stroke holds each event.
     pub engine: Option<EngineTiming>,
+    /// Sections computed elsewhere, appended after the design's own (the engine loop's gas
+    /// exchange when the spec describes the engine).
+    pub extra_sections: Vec<Section>,
 }
 
 /// The report: the HTML page and its figures.
@@ -483,6 +486,7 @@ pub fn design_report(ev: &Evaluation, meta: &ReportMeta) -> Result<DesignReport,
         (false, true) => Some("the lever body: the spec gives no lever.outline"),
         (false, false) => Some("the lever and rocker bodies: the spec gives no part outlines"),
     };
+    report.sections.extend(meta.extra_sections.iter().cloned());
     if let Some(what) = not_checked {
         report.sections.push(Section {
             heading: "Not checked".into(),
