@@ -291,15 +291,7 @@ fn meet_on_side(
     keep: impl Fn(Point) -> bool,
 ) -> Option<Point> {
     let at = |psi: f64| center + Vec2::from_angle(psi + turn) * pitch.radius_d1(psi).0;
-    let f = |psi: f64| {
-        let (r, dr) = pitch.radius_d1(psi);
-        let e = Vec2::from_angle(psi + turn);
-        let p = center + e * r - about;
-        (
-            p.length_squared() - radius * radius,
-            2.0 * p.dot(e * dr + e.perp() * r),
-        )
-    };
+    let f = crate::pitch_meet(pitch, center, turn, about, radius);
     let tau = std::f64::consts::TAU;
     let mut best: Option<(f64, Point)> = None;
     let (mut a, mut fa) = (0.0, f(0.0).0);

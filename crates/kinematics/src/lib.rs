@@ -83,6 +83,28 @@ pub struct State {
     pub contact: RockerContact,
 }
 
+/// |P(ψ) − about|² − radius² and its derivative in ψ, for P(ψ) the point of the pitch curve
+/// `pitch` at disk angle ψ, turned by `turn` about `center`: the meet of a roller axle on its
+/// pitch curve with a circle, as [`pitch_at_distance`] and the branch scan solve it.
+#[inline]
+fn pitch_meet(
+    pitch: &PolarCurve,
+    center: Point,
+    turn: f64,
+    about: Point,
+    radius: f64,
+) -> impl Fn(f64) -> (f64, f64) + Copy + '_ {
+    move |psi: f64| {
+        let (r, dr) = pitch.radius_d1(psi);
+        let e = Vec2::from_angle(psi + turn);
+        let p = center + e * r - about;
+        (
+            p.length_squared() - radius * radius,
+            2.0 * p.dot(e * dr + e.perp() * r),
+        )
+    }
+}
+
 /// The polar angle ψ (disk frame) at which the pitch curve `pitch`, turned by `turn` about
 /// `center`, passes at `radius` from `about`: a roller axle on its pitch curve at a given
 /// distance from another lever point or on the guide circle. Newton in ψ from the head-frame
@@ -97,17 +119,8 @@ fn pitch_at_distance(
     radius: f64,
     hint: f64,
 ) -> Result<f64, GeometryError> {
-    let f = |psi: f64| {
-        let (r, dr) = pitch.radius_d1(psi);
-        let e = Vec2::from_angle(psi + turn);
-        let p = center + e * r - about;
-        (
-            p.length_squared() - radius * radius,
-            2.0 * p.dot(e * dr + e.perp() * r),
-        )
-    };
     roots::newton(
-        f,
+        pitch_meet(pitch, center, turn, about, radius),
         hint - turn,
         ANGLE_TOL,
         2.0 * radius * DIST_TOL,
@@ -201,13 +214,7 @@ impl Mechanism {
     #[inline]
     pub fn solve(&self, theta: f64, phase: f64, hint: &mut Hint) -> Result<State, KinematicsError> {
         let l = &self.layout;
-        let err = |stage: &'static str, source: GeometryError| KinematicsError::Solve {
-            stage,
-            cam_angle_deg: theta.to_degrees(),
-            phase_deg: phase.to_degrees(),
-            control: self.is_static(),
-            source,
-        };
+        let err = self.solve_error(theta, phase);
         let (p1, p2, pose) = self.lever_position(theta, phase, hint)?;
         let contact = match &self.working_as_made {
             Some(w) => w.rocker_contact(l, &pose, hint.u),
@@ -223,6 +230,22 @@ impl Mechanism {
             pose,
             contact,
         })
+    }
+
+    /// The error of a solve stage at cam angle `theta` and phase `phase` (radians).
+    fn solve_error(
+        &self,
+        theta: f64,
+        phase: f64,
+    ) -> impl Fn(&'static str, GeometryError) -> KinematicsError {
+        let control = self.is_static();
+        move |stage, source| KinematicsError::Solve {
+            stage,
+            cam_angle_deg: theta.to_degrees(),
+            phase_deg: phase.to_degrees(),
+            control,
+            source,
+        }
     }
 
     /// The roller axles P1, P2 and the lever pose at cam angle `theta` and phase `phase`
@@ -244,13 +267,7 @@ impl Mechanism {
         hint: &mut Hint,
     ) -> Result<(Point, Point, Rigid), KinematicsError> {
         let l = &self.layout;
-        let err = |stage: &'static str, source: GeometryError| KinematicsError::Solve {
-            stage,
-            cam_angle_deg: theta.to_degrees(),
-            phase_deg: phase.to_degrees(),
-            control: self.is_static(),
-            source,
-        };
+        let err = self.solve_error(theta, phase);
         let rollers = match l.guided {
             Guided::CamRoller => self.rollers_guided_p1(theta, phase, hint, &err),
             Guided::EccentricRoller => self.rollers_guided_p2(theta, phase, hint, &err),
