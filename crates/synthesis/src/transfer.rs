@@ -14,7 +14,7 @@
 //! `v ≈ V_max · T(u(θ))`. So the valve's acceleration at seating is `V_max · T″(0) · u̇²` and
 //! its jerk `V_max · (T‴(0) u̇³ + 3 T″(0) u̇ ü)`:
 //!
-//! - [`Transfer::SeatingRamp`] (the default ramp) has `T′(0) = T″(0) = 0`: the valve seats with zero
+//! - [`Transfer::SeatingRamp`] (spec `transfer = "seating-ramp"`) has `T′(0) = T″(0) = 0`: the valve seats with zero
 //!   acceleration and a finite jerk `V_max · T‴(0) · u̇³`, the largest jerk of the law.
 //! - [`Transfer::Ramp`] (the ramp before issue 17) has `T″(0) = 2m/u_r ≠ 0`: the valve
 //!   seats with an acceleration step `V_max · T″(0) · u̇²`, a jerk spike at any step size.
