@@ -21,8 +21,10 @@ use std::f64::consts::TAU;
 const STEP_RULE: f64 = 2.0;
 
 /// Most RK4 steps one run may take (all revolutions and the halving checks): a bound on work
-/// for very low speeds or very stiff models.
-pub const MAX_STEPS: f64 = 4e7;
+/// for very low speeds or very stiff models. The reference at 2500 rpm takes about 12 000; at
+/// 4e7 a hostile spec (a fuzz mutant of the UniValve profile) ran 33 s in the test build before
+/// it was refused, past the fuzz test's 60 s under a loaded machine; 1e7 is a quarter of that.
+pub const MAX_STEPS: f64 = 1e7;
 
 /// A cam-angle interval, degrees (start may exceed end when it wraps through 0°/360°).
 #[derive(Clone, Copy, Debug, PartialEq)]
